@@ -1,0 +1,76 @@
+"""coupled-grate: run | check | plot | scenes.
+
+Exit codes: 0 success; 2 bad input (one line naming the file, the key and what is allowed);
+1 numerical failure (what diverged, where, and the last checkpoint kept).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="coupled-grate", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run a scene (default: the embedded sousa_continuous)")
+    r.add_argument("scene", nargs="?", help="scene TOML file or embedded scene name")
+    r.add_argument("--out", help="run file to write (default: <scene name>.h5)")
+    r.add_argument("--restart", help="checkpoint to continue from")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    c = sub.add_parser("check", help="validate a scene without running it")
+    c.add_argument("scene")
+    pl = sub.add_parser("plot", help="write PNG figures of a run file")
+    pl.add_argument("run")
+    pl.add_argument("--out", help="folder for the figures (default: <run>_plots)")
+    sub.add_parser("scenes", help="list the embedded scenes")
+    return p
+
+
+def _cmd_check(args):
+    from .scene.load import resolve_scene
+    loaded = resolve_scene(args.scene)
+    s = loaded.scene
+    print(f"{loaded.path}: ok: scene '{s.scene.name}', {s.bed.model} bed {s.bed.nx} x {s.bed.ny}, "
+          f"dt {s.time.dt} s to {s.time.end} s")
+    return 0
+
+
+def _cmd_scenes(args):
+    from .scene.load import embedded_scenes, resolve_scene
+    for name in sorted(embedded_scenes()):
+        s = resolve_scene(name).scene.scene
+        print(f"{name:28s} {s.description.splitlines()[0] if s.description else ''}")
+    return 0
+
+
+def _cmd_run(args):
+    from .run import run_scene
+    return run_scene(args.scene, out=args.out, restart=args.restart, progress=not args.quiet,
+                     command=" ".join(["coupled-grate"] + sys.argv[1:]))
+
+
+def _cmd_plot(args):
+    from .plots import plot_run
+    out = Path(args.out) if args.out else Path(args.run).with_name(Path(args.run).stem + "_plots")
+    for path in plot_run(args.run, out):
+        print(path)
+    return 0
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    from .core.diagnostics import InputError, NumericalFailure
+    from .scene.load import SceneError
+    try:
+        return {"run": _cmd_run, "check": _cmd_check, "plot": _cmd_plot, "scenes": _cmd_scenes}[args.command](args)
+    except (SceneError, InputError) as e:
+        print(f"coupled-grate: {e}", file=sys.stderr)
+        return 2
+    except NumericalFailure as e:
+        print(f"coupled-grate: numerical failure: {e}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,50 @@
+"""Simulation: a model, a clock, a stop criterion, and the writers called on their schedules.
+
+Models never import this module. Schedules are whole numbers of model steps, so output and
+checkpoint times are exact and a restarted run meets them at the same steps.
+"""
+from __future__ import annotations
+
+import math
+
+from .diagnostics import check_balance
+
+
+class Simulation:
+    """Advance `model` to `end` [s], recording every `output_interval` and checkpointing every
+    `checkpoint_interval` (both in s, rounded to whole steps)."""
+
+    def __init__(self, model, *, end, output_interval, checkpoint_interval, writer=None,
+                 checkpointer=None, progress=None):
+        if not math.isfinite(end) or end <= 0.0:
+            raise ValueError("a simulation needs a finite end time > 0 (its stop criterion)")
+        self.model = model
+        dt = model.dt
+        self.end_step = int(round(end / dt))
+        self.out_every = max(1, int(round(output_interval / dt)))
+        self.chk_every = max(1, int(round(checkpoint_interval / dt)))
+        self.writer, self.checkpointer, self.progress = writer, checkpointer, progress
+
+    def _next(self, step, every):
+        return (step // every + 1) * every
+
+    def run(self):
+        """Run to the end; returns the model. Exceptions leave the last checkpoint in place."""
+        m = self.model
+        if self.writer is not None and not self.writer.has_records():
+            self.writer.record(m)
+        while m.step < self.end_step:
+            target = min(self._next(m.step, self.out_every), self._next(m.step, self.chk_every),
+                         self.end_step)
+            before = m.time
+            m.advance(target * m.dt)
+            check_balance(m.balance())
+            if self.writer is not None and (m.step % self.out_every == 0 or m.step == self.end_step):
+                self.writer.record(m)
+            if self.checkpointer is not None and (m.step % self.chk_every == 0 or m.step == self.end_step):
+                self.checkpointer.save(m)
+                if self.writer is not None:
+                    self.writer.publish()
+            if self.progress is not None:
+                self.progress(m.time - before)
+        return m

@@ -1,0 +1,38 @@
+"""Reading run files back: times, tasks, grid and attributes as numpy arrays."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import h5py
+import numpy as np
+
+from ..core.diagnostics import InputError
+
+
+@dataclass
+class Run:
+    """A run file in memory: `time` [s], `iteration`, `tasks[name]` (time first), `grid`, `attrs`."""
+    path: str
+    time: np.ndarray
+    iteration: np.ndarray
+    tasks: dict
+    grid: dict
+    grid_attrs: dict
+    attrs: dict
+
+    def at(self, name: str, t: float):
+        """The record of task `name` nearest to time t."""
+        return self.tasks[name][int(np.argmin(np.abs(self.time - t)))]
+
+
+def read_run(path) -> Run:
+    """Load a run file; InputError naming the file if it is not one."""
+    try:
+        with h5py.File(path, "r") as f:
+            if "scales" not in f or "tasks" not in f:
+                raise InputError(f"{path}: not a coupled_grate run file (no /scales or /tasks)")
+            return Run(str(path), f["scales/time"][:], f["scales/iteration"][:],
+                       {k: v[:] for k, v in f["tasks"].items()},
+                       {k: v[:] for k, v in f["grid"].items()}, dict(f["grid"].attrs), dict(f.attrs))
+    except OSError as e:
+        raise InputError(f"{path}: cannot read the run file: {e}") from None

@@ -1,0 +1,89 @@
+"""The HDF5 run file: /scales/time and /scales/iteration, /tasks/<name> with time first, /grid.
+
+Layout (h5py): root attributes `scene` (the TOML text), `scene_path`, `version`, `command`;
+/grid holds the static discretisation (its attributes: geometry, dt, ...); each task dataset has its
+first dimension attached to /scales/time as an HDF5 dimension scale.
+
+Crash safety: records are appended to `<run>.h5.partial`; the run file itself only ever appears by
+`os.replace` of a complete copy (at each checkpoint, on failure, at the end), so a reader never sees
+half a file and a crash never leaves a corrupt one.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+
+class RunFile:
+    """Append-only writer of one run's records; `publish()` makes what is written visible."""
+
+    def __init__(self, path, *, grid: dict, attrs: dict, resume_time: float | None = None):
+        self.path = Path(path)
+        self.work = self.path.with_name(self.path.name + ".partial")
+        if resume_time is not None and self.path.exists():
+            shutil.copyfile(self.path, self.work)
+            self.h5 = h5py.File(self.work, "a")
+            self._truncate_after(resume_time)
+        else:
+            self.h5 = h5py.File(self.work, "w")
+            self._start(grid, attrs)
+
+    def _start(self, grid, attrs):
+        for k, v in attrs.items():
+            self.h5.attrs[k] = v
+        g = self.h5.create_group("grid")
+        for k, v in grid.items():
+            if k == "attrs":
+                for a, b in v.items():
+                    g.attrs[a] = b
+            else:
+                g[k] = v
+        s = self.h5.create_group("scales")
+        for name, dtype in (("time", "f8"), ("iteration", "i8")):
+            s.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dtype)
+        s["time"].make_scale("time")
+        self.h5.create_group("tasks")
+
+    def _truncate_after(self, t):
+        n = int(np.searchsorted(self.h5["scales/time"][:], t + 1e-12, side="right"))
+        for ds in list(self.h5["scales"].values()) + list(self.h5["tasks"].values()):
+            ds.resize(n, axis=0)
+
+    def has_records(self) -> bool:
+        return self.h5["scales/time"].shape[0] > 0
+
+    def record(self, model) -> None:
+        """Append the model's outputs at its current time."""
+        n = self.h5["scales/time"].shape[0]
+        for name, value in (("time", model.time), ("iteration", model.step)):
+            ds = self.h5["scales"][name]
+            ds.resize(n + 1, axis=0)
+            ds[n] = value
+        tasks = self.h5["tasks"]
+        for name, value in model.outputs().items():
+            value = np.asarray(value, dtype=float)
+            if name not in tasks:
+                ds = tasks.create_dataset(name, shape=(0,) + value.shape, maxshape=(None,) + value.shape,
+                                          dtype="f8", chunks=(max(1, 4096 // max(1, value.size)),) + value.shape)
+                ds.dims[0].attach_scale(self.h5["scales/time"])
+            ds = tasks[name]
+            ds.resize(n + 1, axis=0)
+            ds[n] = value
+
+    def publish(self) -> None:
+        """Make the records written so far the run file, atomically."""
+        self.h5.flush()
+        self.h5.close()
+        tmp = self.path.with_name(self.path.name + ".tmp")
+        shutil.copyfile(self.work, tmp)
+        os.replace(tmp, self.path)
+        self.h5 = h5py.File(self.work, "a")
+
+    def close(self) -> None:
+        """Finish: the work file becomes the run file."""
+        self.h5.close()
+        os.replace(self.work, self.path)

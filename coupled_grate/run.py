@@ -1,0 +1,67 @@
+"""`coupled-grate run`: a scene (or a checkpoint) -> a run file, with progress, checkpoints, failures."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from . import __version__
+from .core.diagnostics import InputError, NumericalFailure
+from .output.checkpoint import Checkpointer, load_checkpoint
+from .output.runfile import RunFile
+from .scene.build import build_bed, build_simulation
+from .scene.load import load_scene_text, resolve_scene
+
+DEFAULT_SCENE = "sousa_continuous"
+
+
+def _progress_bar(total, initial, name, enabled):
+    from tqdm import tqdm
+    fmt = ("{desc}: {percentage:3.0f}%|{bar}| t = {n:.1f} / {total:.1f} s simulated "
+           "[{elapsed} < {remaining}, {rate_fmt}]")
+    return tqdm(total=total, initial=initial, desc=name, unit="s", bar_format=fmt,
+                disable=not enabled, dynamic_ncols=True)
+
+
+def _scene_and_state(scene_arg, restart):
+    """The scene to run and the checkpoint state to start from (None for a fresh start)."""
+    state = None
+    if restart is not None:
+        state, attrs = load_checkpoint(restart)
+    if scene_arg is None and restart is not None:
+        return load_scene_text(str(attrs["scene"]), f"{restart}[scene]"), state
+    return resolve_scene(scene_arg or DEFAULT_SCENE), state
+
+
+def run_scene(scene_arg=None, *, out=None, restart=None, progress=True, command="") -> int:
+    """Run a scene to its end time, writing `out` (default <scene name>.h5) and its checkpoint
+    `<out stem>.checkpoint.h5`. Returns the exit code (0); raises SceneError / InputError for bad
+    input and NumericalFailure (message naming the last checkpoint) if the run diverges."""
+    loaded, state = _scene_and_state(scene_arg, restart)
+    scene = loaded.scene
+    out = Path(out or f"{scene.scene.name}.h5")
+    model = build_bed(scene)
+    if state is not None:
+        try:
+            model.restore(state)
+        except (ValueError, KeyError) as e:
+            raise InputError(f"{restart}: checkpoint does not fit scene {loaded.path}: {e}") from None
+    attrs = dict(scene=loaded.text, scene_path=loaded.path, version=__version__, command=command)
+    writer = RunFile(out, grid=model.grid(), attrs=attrs,
+                     resume_time=model.time if state is not None else None)
+    checkpointer = Checkpointer(out.with_name(out.stem + ".checkpoint.h5"), loaded.text)
+    bar = _progress_bar(scene.time.end, model.time, scene.scene.name, progress)
+    sim = build_simulation(scene, model, writer=writer, checkpointer=checkpointer, progress=bar.update)
+    try:
+        sim.run()
+    except NumericalFailure as e:
+        writer.close()
+        last = (f"last checkpoint {checkpointer.path} (t = {checkpointer.last_time:g} s)"
+                if checkpointer.last_time is not None else "no checkpoint was written yet")
+        raise NumericalFailure(f"{e}; records up to then are in {out}; {last}") from None
+    finally:
+        bar.close()
+    writer.close()
+    b = model.balance()
+    print(f"{out}: t = {model.time:g} s, bed {b['bed']:.4g} kg, fed {b['fed']:.4g} kg, "
+          f"out {b['out_bed'] + b['out_particles']:.4g} kg, balance residual {b['residual']:.2e} kg; "
+          f"checkpoint {checkpointer.path}")
+    return 0

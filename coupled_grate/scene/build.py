@@ -1,0 +1,20 @@
+"""Scene -> objects, in one place: each constructor receives only its own typed sections."""
+from __future__ import annotations
+
+from .schema import Scene
+
+
+def build_bed(scene: Scene):
+    """The bed model the scene names (only the continuum model so far)."""
+    from ..bed.continuum.model import ContinuumBed  # imported here: a scene loads only what it uses
+    return ContinuumBed(dt=scene.time.dt, grate=scene.grate, bed=scene.bed, pellets=scene.pellets,
+                        feed=scene.feed, overbed=scene.overbed)
+
+
+def build_simulation(scene: Scene, model, *, writer=None, checkpointer=None, progress=None):
+    """The time loop for `model` with the scene's stop time and output schedules."""
+    from ..core.simulation import Simulation
+    o = scene.output
+    return Simulation(model, end=scene.time.end, output_interval=o.interval,
+                      checkpoint_interval=o.checkpoint_interval, writer=writer,
+                      checkpointer=checkpointer, progress=progress)
