@@ -1,0 +1,41 @@
+"""PNG figures of a run file: `plot_run(run_path, out_dir)` writes those that suit the run.
+
+Each figure family is a module (profiles, balance, velocity, fields); matplotlib is imported only
+when a figure is drawn, on the Agg backend.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from .common import has_vibration
+
+
+def _figures(run):
+    """(plot function, applies) in the order the figures are written."""
+    from .balance import cycle_balance, plot_bed_mass, plot_inlet_outlet_per_cycle
+    from .fields import plot_fill_final
+    from .profiles import plot_surface_during_vibration, plot_surface_profiles
+    from .velocity import plot_velocity_vibration
+    vib = has_vibration(run)
+    feed = float(run.grid_attrs.get("feed_rate", 0.0)) > 0.0
+    return [
+        (plot_surface_profiles, True),
+        (plot_bed_mass, True),
+        (plot_inlet_outlet_per_cycle, vib and feed and len(cycle_balance(run)[1]) > 0),
+        (plot_velocity_vibration, vib),
+        (plot_surface_during_vibration, vib),
+        (plot_fill_final, True),
+    ]
+
+
+def plot_run(run_path, out_dir) -> list[Path]:
+    """Write the figures that suit the run file `run_path` into `out_dir` (created if needed) and
+    return their paths in a stable order. InputError if `run_path` is not a run file."""
+    from ..output.read import read_run
+    run = read_run(run_path)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    return [plot(run, out_dir) for plot, applies in _figures(run) if applies]
+
+
+__all__ = ["plot_run"]

@@ -195,6 +195,21 @@ def face_masses(fill_row, m_full, m):
 
 
 @njit(cache=True)
+def release_empty_faces(u, fill):
+    """A face whose upwind element is empty carries nothing: its volume's material has moved on
+    with the next face, so its velocity is reset to rest (it starts again when material arrives).
+    Without this, a face behind the last material of a layer would accelerate for ever."""
+    ny, nxp1 = u.shape
+    nx = nxp1 - 1
+    for i in range(ny):
+        for k in range(1, nxp1):
+            if u[i, k] > 0.0 and fill[i, k - 1] <= 0.0:
+                u[i, k] = 0.0
+            elif u[i, k] < 0.0 and (k == nx or fill[i, k] <= 0.0):
+                u[i, k] = 0.0
+
+
+@njit(cache=True)
 def horizontal_fluxes(u, fill, m_line, dt, flux):
     """Mass [kg] crossing each face in one step, with the fill of the upwind element:
     flux[i, k] = m_line fill_up u[i, k] dt; face 0 (the back wall) carries nothing, face nx (the

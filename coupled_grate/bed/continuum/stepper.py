@@ -16,7 +16,7 @@ from numba import njit
 
 from ..grates.vibrating import vibration_acceleration
 from .elements import (apply_fluxes, face_drive, face_masses, fill_fractions, horizontal_fluxes,
-                       layer_accelerations, update_velocity)
+                       layer_accelerations, release_empty_faces, update_velocity)
 from .overbed import FLYING, FREE, SLIDING, drag_rate, flight, slide, surface, to_grate, to_world
 
 OK, NEED_CAPACITY, GRID_FULL, NONFINITE, DIVERGED = 0, 1, 2, 3, 4
@@ -100,7 +100,8 @@ def _slide(q, px, py, pv, ps, hcol, dx, length, theta, mu_d, g, h):
 
     A particle brought to rest on a slope steeper than mu_d slides back; brought to rest a second
     time it is trapped in a hollow of the surface and is deposited at its bottom (pv counts these
-    rests while the particle slides; it holds no velocity then)."""
+    rests while the particle slides; it holds no velocity then). One sliding into the back wall is
+    deposited in the corner (column 0)."""
     n = max(1, int(math.ceil(abs(ps[q]) * h / (0.5 * dx) + 1e-12)))
     hp = h / n
     nx = hcol.shape[0]
@@ -120,9 +121,8 @@ def _slide(q, px, py, pv, ps, hcol, dx, length, theta, mu_d, g, h):
         x = px[q] + s * hp / math.sqrt(1.0 + slope * slope)
         if x >= length:
             return -1
-        if x <= 0.0:
-            x = 0.0
-            s = 0.0
+        if x <= 0.0:                      # into the corner with the back wall: it stays there
+            return 0
         px[q] = x
         py[q] = surface(x, hcol, dx)[0]
         ps[q] = s
@@ -177,6 +177,7 @@ def _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, ac
         layer_accelerations(m, u[i], drive, fric, acc, astar, locked, held, lower, diag, upper, rhs,
                             work, prev)
         update_velocity(u[i], acc, m, h)
+    release_empty_faces(u, fill_old)
     horizontal_fluxes(u, fill_old, m_line, h, flux)
     return apply_fluxes(flux, col_mass, fill_old, fill_new, m_full, v, area_rho * h)
 
