@@ -48,14 +48,16 @@ def run_scene(scene_arg=None, *, out=None, restart=None, progress=True, command=
     writer = RunFile(out, grid=model.grid(), attrs=attrs,
                      resume_time=model.time if state is not None else None)
     checkpointer = Checkpointer(out.with_name(out.stem + ".checkpoint.h5"), loaded.text)
+    if state is not None:
+        checkpointer.last_path, checkpointer.last_time = Path(restart), model.time
     bar = _progress_bar(scene.time.end, model.time, scene.scene.name, progress)
     sim = build_simulation(scene, model, writer=writer, checkpointer=checkpointer, progress=bar.update)
     try:
         sim.run()
     except NumericalFailure as e:
         writer.close()
-        last = (f"last checkpoint {checkpointer.path} (t = {checkpointer.last_time:g} s)"
-                if checkpointer.last_time is not None else "no checkpoint was written yet")
+        last = (f"last checkpoint {checkpointer.last_path} (t = {checkpointer.last_time:g} s)"
+                if checkpointer.last_path is not None else "no checkpoint was written yet")
         raise NumericalFailure(f"{e}; records up to then are in {out}; {last}") from None
     finally:
         bar.close()

@@ -19,7 +19,7 @@ class Checkpointer:
     def __init__(self, path, scene_text: str):
         self.path = Path(path)
         self.scene_text = scene_text
-        self.last_time = None
+        self.last_path, self.last_time = None, None   # the last good checkpoint, for messages
 
     def save(self, model) -> None:
         tmp = self.path.with_name(self.path.name + ".tmp")
@@ -29,7 +29,7 @@ class Checkpointer:
             for k, v in model.state().items():
                 f[k] = v
         os.replace(tmp, self.path)
-        self.last_time = model.time
+        self.last_path, self.last_time = self.path, model.time
 
 
 def load_checkpoint(path) -> tuple[dict, dict]:

@@ -22,14 +22,12 @@ def balance_residual(run) -> np.ndarray:
 def cycle_edges(run) -> np.ndarray:
     """Start times of the complete vibration periods within the run, plus the last one's end
     (the first `vibration_cycles` periods when that is > 0); empty when there is no whole period."""
-    a = run.grid_attrs
-    start, period = float(a["vibration_start"]), float(a["vibration_period"])
-    cycles = int(a["vibration_cycles"])
-    if int(a.get("vibration_law", 0)) != 1 or period <= 0:
+    from ..bed.grates.vibrating import VibrationSchedule
+    schedule = VibrationSchedule.from_attrs(run.grid_attrs)
+    if schedule.law == 0:
         return np.array([])
-    n = int(np.floor((run.time[-1] - start) / period + 1e-9))
-    edges = start + period * np.arange(min(n, cycles) + 1 if cycles > 0 else n + 1)
-    edges = edges[edges >= run.time[0] - 1e-9 * period]
+    edges = schedule.cycle_edges(float(run.time[-1]))
+    edges = edges[edges >= run.time[0] - 1e-9 * schedule.period]
     return edges if len(edges) >= 2 else np.array([])
 
 

@@ -44,6 +44,13 @@ class VibrationSchedule:
         self.radius, self.frequency = float(radius), float(frequency)
         self.period, self.on_time, self.start, self.cycles = float(period), float(on_time), float(start), int(cycles)
 
+    @classmethod
+    def from_attrs(cls, attrs):
+        """The schedule recorded in a run file's /grid attributes (`vibration_<name>`)."""
+        names = ("radius", "frequency", "period", "on_time", "start", "cycles", "exit_ratio")
+        law = {v: k for k, v in LAWS.items()}[int(attrs["vibration_law"])]
+        return cls(law, *(attrs[f"vibration_{n}"] for n in names))
+
     @property
     def amplitude(self):
         """Peak acceleration r (2 pi f)^2 [m/s2] (0 without vibration)."""
