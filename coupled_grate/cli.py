@@ -65,10 +65,10 @@ def main(argv=None):
     try:
         return {"run": _cmd_run, "check": _cmd_check, "plot": _cmd_plot, "scenes": _cmd_scenes}[args.command](args)
     except (SceneError, InputError) as e:
-        print(f"coupled-grate: {e}", file=sys.stderr)
+        print(e, file=sys.stderr)              # "FILE: key: what is allowed", one line
         return 2
     except NumericalFailure as e:
-        print(f"coupled-grate: numerical failure: {e}", file=sys.stderr)
+        print(f"numerical failure: {e}", file=sys.stderr)
         return 1
 
 

@@ -1,7 +1,7 @@
 """Sousa & Azevedo test iii, continuous operation: feeding 0.0037 kg/s, 5 rps for 1 s every 60 s.
 
 What the model reproduces of the paper: the bed moves only while the grate vibrates ("the surface of
-the bed remains almost constant between the vibrations"), the vibration lowers the bed near the
+the bed remains almost constant between the vibrations"), but for the heap under the feeder, the vibration lowers the bed near the
 inlet, and the inlet-minus-outlet mass per cycle falls towards balance. What it does not: the paper
 finds that balance after about 6 cycles (its Fig. 8, values oscillating around zero); this model,
 with the pellet data chosen in the scene, approaches it from above over some 40 cycles and does
@@ -29,13 +29,15 @@ def ten_cycles(tmp_path_factory):
 
 
 def test_bed_moves_only_while_vibrating(ten_cycles):
-    """Once the 1 s vibration stops, friction brings the bed to rest within another second."""
+    """Once the 1 s vibration stops, friction brings the bed to rest within another second; only
+    the heap under the feeder keeps avalanching as it is fed (down to x ~ 0.27 m)."""
     run, edges, _, _ = ten_cycles
     t, out_bed = run.time, run.tasks["out_bed_mass"]
     for start in edges[:-1]:
         pause = (t >= start + 2.0 - 1e-9) & (t < start + 60.0 - 1e-9)
         assert np.ptp(out_bed[pause]) == 0.0
-        assert not run.tasks["u"][pause][1:].any()
+        x = run.grid["x"]
+        assert not run.tasks["u"][pause][:, :, x > 0.3].any()
 
 
 def test_vibration_lowers_the_bed_near_the_inlet(ten_cycles):
