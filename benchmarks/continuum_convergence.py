@@ -182,22 +182,26 @@ def figure(grid: list[Run], steps: list[Run], grid_dt: float, step_nx: int, ref:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib import ticker
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
     panels = (("mass_error", "bed-mass error  max |M - M_ref| / M_ref"),
               ("profile_error", "profile error  max ||h - h_ref|| / ||h_ref||"))
-    series = ((grid, f"grid, dt = {grid_dt * 1e3:g} ms", "o-", lambda r: f"nx {r.nx}"),
-              (steps, f"time step, nx = {step_nx}", "s--", lambda r: f"{r.dt * 1e3:g} ms"))
+    series = ((grid, f"grid, dt = {grid_dt * 1e3:g} ms", "o-", lambda r: f"nx {r.nx}", (5, 5)),
+              (steps, f"time step, nx = {step_nx}", "s--", lambda r: f"{r.dt * 1e3:g} ms", (5, -12)))
     for ax, (attr, title) in zip(axes, panels):
-        for runs, label, style, tag in series:
+        for runs, label, style, tag, (dx, dy) in series:   # labels of the two series on either side
             ok = [r for r in runs if getattr(r, attr) > 0]   # drops failures (nan) and the reference (0)
             if not ok:
                 continue
             w, e = [r.wall for r in ok], [getattr(r, attr) for r in ok]
             line, = ax.loglog(w, e, style, label=label)
-            for r, wi, ei in zip(ok, w, e):
-                ax.annotate(tag(r), (wi, ei), textcoords="offset points", xytext=(5, 5), fontsize=8,
-                            color=line.get_color())
+            for i, (r, wi, ei) in enumerate(zip(ok, w, e)):   # staggered: close points stay readable
+                ax.annotate(tag(r), (wi, ei), textcoords="offset points", xytext=(dx, dy + math.copysign(9, dy) * (i % 2)),
+                            fontsize=8, color=line.get_color())
+        for axis in (ax.xaxis, ax.yaxis):   # plain numbers, not 3 x 10^-1, on the ticks
+            axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+            axis.set_minor_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}" if f"{v:.0e}"[0] in "25" else ""))
         ax.set_xlabel("wall time [s]")
         ax.set_ylabel("relative error")
         ax.set_title(title, fontsize=10)
