@@ -55,13 +55,12 @@ def run_scene(scene_arg=None, *, out=None, restart=None, progress=True, command=
     try:
         sim.run()
     except NumericalFailure as e:
-        writer.close()
         last = (f"last checkpoint {checkpointer.last_path} (t = {checkpointer.last_time:g} s)"
                 if checkpointer.last_path is not None else "no checkpoint was written yet")
         raise NumericalFailure(f"{e}; records up to then are in {out}; {last}") from None
-    finally:
+    finally:                              # on failure or interruption too: keep what was recorded
         bar.close()
-    writer.close()
+        writer.close()
     b = model.balance()
     print(f"{out}: t = {model.time:g} s, bed {b['bed']:.4g} kg, fed {b['fed']:.4g} kg, "
           f"out {b['out_bed'] + b['out_particles']:.4g} kg, balance residual {b['residual']:.2e} kg; "
