@@ -38,15 +38,21 @@ def test_mass_is_conserved_over_a_whole_run():
 def test_still_grate_heap_reaches_the_equilibrium_angle():
     """Fed particles stop only where tan(alpha) < mu_d (Eq. 3); the bed itself rests while
     tan(theta) + K tan(alpha - theta) <= mu (Eq. 5-6 with the pressure of Eq. 4). The heap's surface
-    therefore ends at alpha_eq = min(atan(mu_d), theta + atan((mu - tan(theta)) / K))."""
+    therefore ends at alpha_eq = min(atan(mu_d), theta + atan((mu - tan(theta)) / K)).
+    The heap grows in stick-slip cycles (built up to alpha_bed, an avalanche, built up again), as
+    real heaps swing between their angle of repose and of maximum stability; the test takes the
+    mean of the fitted flank angle over the second half of the run."""
     s = scene("sousa_still_grate_feed")
     m = bed("sousa_still_grate_feed")
-    m.advance(s.time.end)
     th, mu, k = s.grate.inclination, s.bed.friction, s.bed.earth_pressure
     predicted = min(math.degrees(math.atan(s.pellets.surface_friction)),
                     math.degrees(th + math.atan((mu - math.tan(th)) / k)))
-    measured = flank_angle(m.surface_height(), (np.arange(m.nx) + 0.5) * m.dx, th)
-    assert abs(measured - predicted) < 2.0, (measured, predicted)
+    angles = []
+    for t in np.arange(150.0, s.time.end + 1e-9, 10.0):
+        m.advance(t)
+        angles.append(flank_angle(m.surface_height(), (np.arange(m.nx) + 0.5) * m.dx, th))
+    assert abs(np.mean(angles) - predicted) < 2.0, (angles, predicted)
+    assert max(angles) < math.degrees(th + math.atan((mu - math.tan(th)) / k)) + 0.5
     assert m.balance()["bed"] > 0.9 * m.balance()["fed"]   # the heap keeps what it is fed
 
 
