@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from coupled_grate.bed.continuum.measures import centre_of_mass, flank_angle
 from coupled_grate.scene.build import build_bed
 from coupled_grate.scene.load import load_scene_text
 
@@ -34,15 +35,6 @@ def world(m, h):
     """World coordinates (X, Z) of the surface h at the column centres."""
     x = (np.arange(m.nx) + 0.5) * m.dx
     return x * math.cos(m.theta) + h * math.sin(m.theta), -x * math.sin(m.theta) + h * math.cos(m.theta)
-
-
-def flank_angle(h, x, theta, lo=0.2, hi=0.8):
-    """Angle [deg] of a line fitted to the heap's downstream flank (thickness lo..hi of the crest's)."""
-    c = int(np.argmax(h))
-    sel = np.zeros(h.shape, bool)
-    sel[c:] = True
-    sel &= (h >= lo * h[c]) & (h <= hi * h[c])
-    return math.degrees(theta - math.atan(np.polyfit(x[sel], h[sel], 1)[0]))
 
 
 def profiles(s, times):
@@ -100,7 +92,7 @@ def vibration_only(plt):
     for ax, (label, s) in zip(axes, cases):
         m, prof = profiles(s, [0.0, 3.0, 5.0, 8.0, 10.0])
         x = (np.arange(m.nx) + 0.5) * m.dx
-        com = [float((prof[t] * x).sum() / prof[t].sum()) for t in prof]
+        com = [centre_of_mass(prof[t], x) for t in prof]
         plot_profiles(ax, m, prof, f"Vibration only (S&A test ii, Fig. 4): {label}")
         ang = [math.degrees(m.theta - math.atan(np.polyfit(x[-10:], prof[t][-10:], 1)[0])) for t in prof]
         print(f"vibration only, {label}: centre of mass {', '.join(f'{c:.3f}' for c in com)} m at "

@@ -4,25 +4,15 @@ import math
 import numpy as np
 import pytest
 
+from coupled_grate.bed.continuum import measures
+from coupled_grate.bed.continuum.measures import flank_angle
 from coupled_grate.core.diagnostics import NumericalFailure
 
 from ..conftest import bed, scene
 
 
-def flank_angle(h, x, theta, lo=0.2, hi=0.8):
-    """Angle [deg] to the horizontal of a line fitted to the heap's downstream flank: the part
-    below the crest whose thickness is between lo and hi times the crest's."""
-    c = int(np.argmax(h))
-    sel = np.zeros(h.shape, bool)
-    sel[c:] = True
-    sel &= (h >= lo * h[c]) & (h <= hi * h[c])
-    slope = np.polyfit(x[sel], h[sel], 1)[0]
-    return math.degrees(theta - math.atan(slope))
-
-
 def centre_of_mass(m):
-    x = (np.arange(m.nx) + 0.5) * m.dx
-    return float((m.col_mass * x).sum() / m.col_mass.sum())
+    return measures.centre_of_mass(m.col_mass, (np.arange(m.nx) + 0.5) * m.dx)
 
 
 def test_mass_is_conserved_over_a_whole_run():

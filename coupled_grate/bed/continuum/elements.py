@@ -55,14 +55,15 @@ def fill_fractions(col_mass, m_full, fill):
 @njit(cache=True)
 def face_drive(h, dx, g_sin, g_n, k_earth, drive):
     """Driving acceleration along the grate at each face k = 1..nx [m/s2]: g sin(theta) - K g_n dh/dx,
-    g_n [m/s2] the normal acceleration at each face; dh/dx = (h_k - h_{k-1}) / dx, and at the exit
-    face that of the last interior face (the bed's slope carries on over the edge). drive[0] = 0.
+    g_n [m/s2] the normal acceleration at each face; dh/dx = (h_k - h_{k-1}) / dx. The exit face
+    feels its weight only: no pressure difference holds it back or pushes it over the edge (the
+    bed's end is left to its own motion). drive[0] = 0 (the back wall).
     """
     nx = h.shape[0]
     drive[0] = 0.0
     for k in range(1, nx):
         drive[k] = g_sin - k_earth * g_n[k] * (h[k] - h[k - 1]) / dx
-    drive[nx] = g_sin - k_earth * g_n[nx] * (h[nx - 1] - h[nx - 2]) / dx
+    drive[nx] = g_sin
 
 
 @njit(cache=True)
