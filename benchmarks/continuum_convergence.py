@@ -178,6 +178,15 @@ def order_lines(name: str, series: list[Run], step_label) -> list[str]:
     return lines + [""]
 
 
+def plain_ticks(ax, ticker) -> None:
+    """Tick labels as plain numbers (0.02, not 2 x 10^-2), minor ticks labelled at 2-5 x 10^k."""
+    def minor(v, _):
+        return f"{v:g}" if f"{v:.0e}"[0] in "2345" else ""
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+        axis.set_minor_formatter(ticker.FuncFormatter(minor))
+
+
 def figure(grid: list[Run], steps: list[Run], grid_dt: float, step_nx: int, ref: Run, path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -197,11 +206,11 @@ def figure(grid: list[Run], steps: list[Run], grid_dt: float, step_nx: int, ref:
             w, e = [r.wall for r in ok], [getattr(r, attr) for r in ok]
             line, = ax.loglog(w, e, style, label=label)
             for i, (r, wi, ei) in enumerate(zip(ok, w, e)):   # staggered: close points stay readable
-                ax.annotate(tag(r), (wi, ei), textcoords="offset points", xytext=(dx, dy + math.copysign(9, dy) * (i % 2)),
-                            fontsize=8, color=line.get_color())
-        for axis in (ax.xaxis, ax.yaxis):   # plain numbers, not 3 x 10^-1, on the ticks
-            axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
-            axis.set_minor_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}" if f"{v:.0e}"[0] in "25" else ""))
+                offset = (dx, dy + math.copysign(9, dy) * (i % 2))
+                ax.annotate(tag(r), (wi, ei), textcoords="offset points", xytext=offset, fontsize=8,
+                            color=line.get_color())
+        plain_ticks(ax, ticker)
+        ax.margins(0.12)                     # room for the labels of the end points
         ax.set_xlabel("wall time [s]")
         ax.set_ylabel("relative error")
         ax.set_title(title, fontsize=10)

@@ -48,7 +48,7 @@ def _release(t0, t1, next_release, feed_interval, feed_start, feed_stop, pstate)
 
 
 @njit(cache=True)
-def _fly(q, px, py, pu, pv, ps, pstate, hcol, dx, dy, length, ct, st, theta, diameter, m_p,
+def _fly(q, px, py, pu, pv, ps, hcol, dx, dy, length, ct, st, theta, diameter, m_p,
          mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h):
     """Advance particle q in flight by h; returns its new state (FREE means it left the domain).
 
@@ -135,7 +135,7 @@ def _particles(px, py, pu, pv, ps, pstate, col_mass, hcol, counters, dx, dy, len
     ct, st = math.cos(theta), math.sin(theta)
     for q in range(pstate.shape[0]):
         if pstate[q] == FLYING:
-            pstate[q] = _fly(q, px, py, pu, pv, ps, pstate, hcol, dx, dy, length, ct, st, theta,
+            pstate[q] = _fly(q, px, py, pu, pv, ps, hcol, dx, dy, length, ct, st, theta,
                              diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h)
             if pstate[q] == FREE:
                 counters[OUT_PARTICLES] += m_p
