@@ -70,6 +70,9 @@ def main(argv=None):
     except NumericalFailure as e:
         print(f"numerical failure: {e}", file=sys.stderr)
         return 1
+    except OSError as e:                       # a file that cannot be written (disk full, rights)
+        print(f"{e.filename or ''}: cannot write: {e.strerror or e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -1,5 +1,4 @@
 """Failures a run can end with, and the checks that detect them."""
-import numpy as np
 
 
 class NumericalFailure(RuntimeError):
@@ -17,9 +16,3 @@ def check_balance(balance: dict, rel_tol: float = 1e-9) -> None:
         raise NumericalFailure(f"mass balance broken: initial + fed - bed - out - airborne = "
                                f"{balance['residual']:.3e} kg ({balance['residual'] / scale:.2e} relative)")
 
-
-def check_nonnegative(name: str, values: np.ndarray, tol: float) -> None:
-    """Stop on a negative mass beyond round-off (it is never clipped away)."""
-    k = int(np.argmin(values))
-    if values.flat[k] < -tol:
-        raise NumericalFailure(f"negative {name} {values.flat[k]:.3e} at index {k}")

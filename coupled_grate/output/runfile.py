@@ -17,20 +17,43 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..core.diagnostics import InputError
+
 
 class RunFile:
     """Append-only writer of one run's records; `publish()` makes what is written visible."""
 
     def __init__(self, path, *, grid: dict, attrs: dict, resume_time: float | None = None):
+        """Start `path`, or (resume_time given, `path` existing) continue it after that time.
+        InputError if the file cannot be written or belongs to another grid."""
         self.path = Path(path)
         self.work = self.path.with_name(self.path.name + ".partial")
-        if resume_time is not None and self.path.exists():
-            shutil.copyfile(self.path, self.work)
-            self.h5 = h5py.File(self.work, "a")
-            self._truncate_after(resume_time)
-        else:
-            self.h5 = h5py.File(self.work, "w")
-            self._start(grid, attrs)
+        if self.path.is_dir() or not self.path.parent.is_dir():
+            raise InputError(f"{self.path}: cannot write the run file here (no such folder, or a folder)")
+        try:
+            if resume_time is not None and self.path.exists():
+                shutil.copyfile(self.path, self.work)
+                self.h5 = h5py.File(self.work, "a")
+                self._check_grid(grid)
+                self._truncate_after(resume_time)
+                for k, v in attrs.items():
+                    self.h5.attrs[k] = v
+            else:
+                self.h5 = h5py.File(self.work, "w")
+                self._start(grid, attrs)
+        except (OSError, KeyError, InputError) as e:
+            if getattr(self, "h5", None) is not None:
+                self.h5.close()
+            self.work.unlink(missing_ok=True)
+            if isinstance(e, InputError):
+                raise
+            raise InputError(f"{self.path}: cannot continue this run file: {e}") from None
+
+    def _check_grid(self, grid):
+        old = self.h5["grid/x"][:]
+        if old.shape != grid["x"].shape or not np.array_equal(old, grid["x"]):
+            raise InputError(f"{self.path}: the run file holds another grid ({old.size} columns, the "
+                             f"scene has {grid['x'].size}); choose another --out")
 
     def _start(self, grid, attrs):
         for k, v in attrs.items():
@@ -57,12 +80,9 @@ class RunFile:
         return self.h5["scales/time"].shape[0] > 0
 
     def record(self, model) -> None:
-        """Append the model's outputs at its current time."""
+        """Append the model's outputs at its current time (the tasks first, the time scales last, so
+        that an interrupted record is cut off by `_consistent`)."""
         n = self.h5["scales/time"].shape[0]
-        for name, value in (("time", model.time), ("iteration", model.step)):
-            ds = self.h5["scales"][name]
-            ds.resize(n + 1, axis=0)
-            ds[n] = value
         tasks = self.h5["tasks"]
         for name, value in model.outputs().items():
             value = np.asarray(value, dtype=float)
@@ -73,9 +93,21 @@ class RunFile:
             ds = tasks[name]
             ds.resize(n + 1, axis=0)
             ds[n] = value
+        for name, value in (("iteration", model.step), ("time", model.time)):
+            ds = self.h5["scales"][name]
+            ds.resize(n + 1, axis=0)
+            ds[n] = value
+
+    def _consistent(self):
+        """Cut every dataset to the records that are complete (as many as /scales/time holds)."""
+        n = self.h5["scales/time"].shape[0]
+        for ds in list(self.h5["scales"].values()) + list(self.h5["tasks"].values()):
+            if ds.shape[0] > n:
+                ds.resize(n, axis=0)
 
     def publish(self) -> None:
         """Make the records written so far the run file, atomically."""
+        self._consistent()
         self.h5.flush()
         self.h5.close()
         tmp = self.path.with_name(self.path.name + ".tmp")
@@ -85,5 +117,6 @@ class RunFile:
 
     def close(self) -> None:
         """Finish: the work file becomes the run file."""
+        self._consistent()
         self.h5.close()
         os.replace(self.work, self.path)

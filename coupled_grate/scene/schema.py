@@ -151,8 +151,8 @@ class ContinuumBedSection:
     height: float = param(0.2, unit="m", lo=0.0, hi=20.0, lo_open=True,
                           doc="height of the grid normal to the grate")
     friction: float = param(unit="-", lo=0.0, hi=5.0, doc="friction coefficient mu of Eq. 6a, 6b")
-    earth_pressure: float = param(1.0, unit="-", lo=0.0, hi=10.0,
-                                  doc="K of the lithostatic pressure gradient kept from Eq. 4 (0: Eq. 5 as printed)")
+    earth_pressure: float = param(0.5, unit="-", lo=0.0, hi=10.0,
+                                  doc="K of the lithostatic pressure gradient kept from Eq. 4 (Jaky's 1 - sin 30 deg; 0: Eq. 5 as printed)")
     initial: InitialBedSection = section(InitialBedSection)
 
 

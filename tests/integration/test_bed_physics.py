@@ -70,20 +70,24 @@ def test_vibration_moves_the_bed_down_the_grate_into_a_pile():
     assert m.balance()["out_bed"] > 0.0
 
 
-@pytest.mark.parametrize("changes", [
-    dict(grate__vibration__frequency=20.0),             # a_v = 79 m/s2, eight times g
-    dict(bed__friction=0.0, pellets__surface_friction=0.0),
-    dict(feed__rate=0.037),                             # ten times the feed
-    dict(grate__inclination_deg=0.0, bed__initial__surface_angle_deg=10.0),
-    dict(grate__inclination_deg=45.0, bed__initial__shape='"layer"', bed__initial__thickness=0.03),
-], ids=["20rps", "mu0", "feed_x10", "flat_grate", "grate_45deg"])
-def test_extreme_cases_stay_finite_or_stop_clearly(changes):
+@pytest.mark.parametrize("changes, may_stop", [
+    (dict(grate__vibration__frequency=20.0), False),          # a_v = 79 m/s2, eight times g
+    (dict(bed__friction=0.0, pellets__surface_friction=0.0), False),
+    (dict(feed__rate=0.037), True),                           # ten times the feed: may fill the grid
+    (dict(grate__inclination_deg=0.0, bed__initial__surface_angle_deg=10.0), False),
+    (dict(grate__inclination_deg=45.0, bed__initial__shape='"layer"', bed__initial__thickness=0.03), False),
+    (dict(time__dt=0.1, grate__vibration__law='"none"', feed__rate=0.0, bed__friction=0.0,
+          grate__inclination_deg=45.0, bed__initial__shape='"layer"', bed__initial__thickness=0.03,
+          bed__initial__length=0.25), False),                 # a coarse step on a free-sliding bed
+], ids=["20rps", "mu0", "feed_x10", "flat_grate", "grate_45deg", "coarse_dt_mu0"])
+def test_extreme_cases_stay_finite_or_stop_clearly(changes, may_stop):
     m = bed("sousa_continuous", time__end=70.0, **changes)
     try:
         m.advance(70.0)
-    except NumericalFailure as e:                       # allowed only with a message saying where
-        assert "x =" in str(e) and "t =" in str(e)
+    except NumericalFailure as e:
+        assert may_stop, str(e)
+        assert "raise bed.height" in str(e)                   # the one way such a run may stop
         return
     b = m.balance()
-    assert np.isfinite(m.u).all() and np.isfinite(m.v).all()
+    assert np.isfinite(m.u).all() and np.isfinite(m.v).all() and np.all(m.col_mass >= 0.0)
     assert abs(b["residual"]) / (b["initial"] + b["fed"]) < 1e-12

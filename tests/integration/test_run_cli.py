@@ -39,22 +39,27 @@ def test_run_file_layout(write_scene, tmp_path):
     assert (tmp_path / "run.checkpoint.h5").exists()
 
 
-def test_restart_is_bit_for_bit(write_scene, tmp_path):
-    """Feeding and vibration across the restart: the final state equals the uninterrupted run's."""
-    full = write_scene("sousa_continuous", filename="full.toml", time__end=70.0, output__interval=5.0,
-                       output__checkpoint_interval=30.0)
-    first = write_scene("sousa_continuous", filename="first.toml", time__end=35.0, output__interval=5.0,
-                        output__checkpoint_interval=30.0)
+@pytest.mark.parametrize("name, end, changes", [
+    ("sousa_continuous", 70.0, {}),                                  # feeding and vibration
+    ("sousa_still_grate_feed", 3.0, dict(feed__rate=0.5, output__interval=0.5)),  # > 64 in flight
+], ids=["continuous", "particle_arrays_grow"])
+def test_restart_is_bit_for_bit(write_scene, tmp_path, name, end, changes):
+    """Across the restart, the final state and every record equal the uninterrupted run's."""
+    changes = dict(dict(output__interval=5.0, output__checkpoint_interval=30.0), **changes)
+    full = write_scene(name, filename="full.toml", time__end=end, **changes)
+    first = write_scene(name, filename="first.toml", time__end=end / 2, **changes)
     run_scene(str(full), out=tmp_path / "a.h5", progress=False)
     run_scene(str(first), out=tmp_path / "b.h5", progress=False)
     chk = tmp_path / "b.checkpoint.h5"
-    assert load_checkpoint(chk)[1]["time"] == pytest.approx(35.0)
+    assert load_checkpoint(chk)[1]["time"] == pytest.approx(end / 2)
     run_scene(str(full), out=tmp_path / "b.h5", restart=str(chk), progress=False)
     a, _ = load_checkpoint(tmp_path / "a.checkpoint.h5")
     b, _ = load_checkpoint(tmp_path / "b.checkpoint.h5")
     assert a.keys() == b.keys()
     for k in a:
         assert np.array_equal(a[k], b[k]), k
+    if "feed__rate" in changes:
+        assert a["pstate"].size > 64                      # the particle arrays grew
     ra, rb = read_run(tmp_path / "a.h5"), read_run(tmp_path / "b.h5")
     assert np.array_equal(ra.time, rb.time)
     for k in ra.tasks:
@@ -107,3 +112,23 @@ def test_bad_scene_is_exit_2_and_writes_nothing(tmp_path):
     r = cli("run", bad, "--out", tmp_path / "x.h5", "--quiet")
     assert r.returncode == 2 and "missing required" in r.stderr
     assert not (tmp_path / "x.h5").exists()
+
+
+def test_restart_onto_a_run_file_of_another_grid_is_refused(write_scene, tmp_path):
+    run_scene(str(write_scene("sousa_vibration_only", filename="a.toml", time__end=1.0)),
+              out=tmp_path / "a.h5", progress=False)
+    run_scene(str(write_scene("sousa_vibration_only", filename="b.toml", time__end=1.0, bed__nx=40)),
+              out=tmp_path / "b.h5", progress=False)
+    before = read_run(tmp_path / "b.h5")
+    r = cli("run", write_scene("sousa_vibration_only", filename="c.toml", time__end=2.0),
+            "--restart", tmp_path / "a.checkpoint.h5", "--out", tmp_path / "b.h5", "--quiet")
+    assert r.returncode == 2 and "another grid" in r.stderr and "Traceback" not in r.stderr
+    after = read_run(tmp_path / "b.h5")
+    assert np.array_equal(before.time, after.time)          # nothing already written is lost
+    assert not (tmp_path / "b.h5.partial").exists()
+
+
+@pytest.mark.parametrize("out", ["missing/run.h5", "."])
+def test_unwritable_run_file_is_exit_2(write_scene, tmp_path, out):
+    r = cli("run", write_scene("sousa_vibration_only", time__end=0.1), "--out", tmp_path / out, "--quiet")
+    assert r.returncode == 2 and "cannot write" in r.stderr and "Traceback" not in r.stderr

@@ -4,7 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from coupled_grate.bed.continuum.elements import face_masses, horizontal_fluxes, layer_accelerations
+from coupled_grate.bed.continuum.elements import (apply_fluxes, face_masses, fill_fractions,
+                                                  horizontal_fluxes, layer_accelerations,
+                                                  release_empty_faces)
 
 G = 9.81
 
@@ -45,7 +47,7 @@ def test_compression_is_internal_and_one_sided():
     for _ in range(50):
         n = 20
         m = rng.uniform(0.1, 2.0, n)
-        u = rng.uniform(0.05, 0.5, n)           # all moving downhill: no resting elements
+        u = rng.uniform(0.05, 0.5, n)           # all moving downhill: no resting volumes
         drive = rng.uniform(0.0, 6.0, n)
         fric = rng.uniform(0.0, 3.0, n)
         acc, astar, locked, it = solve_layer(m, u, drive, fric)
@@ -62,10 +64,28 @@ def test_compression_is_internal_and_one_sided():
 
 
 def test_resting_element_is_not_pushed_backwards():
-    """Friction is a reaction: a volume yielding from rest never moves against its yield direction."""
+    """Friction is a reaction: a volume yielding from rest never moves against its yield direction
+    unless the reverse push beats friction."""
     m = np.array([0.5, 1.0, 0.01])
     acc, _, locked, _ = solve_layer(m, [0.0, 0.0, 0.3], [0.0, 4.4, 3.2], [0.0, 4.33, 4.33])
     assert acc[1] >= 0.0
+
+
+def test_a_reverse_push_stronger_than_friction_moves_the_element():
+    """Face 1 would yield east (drive 3 > friction 2), but face 2 rushes west (drive -20) and pushes
+    it back with more than its friction: both slide west together, friction opposing (a* = 5)."""
+    acc, astar, locked, it = solve_layer([0.0, 1.0, 1.0], [0.0, 0.0, 0.0], [0.0, 3.0, -20.0], [0.0, 2.0, 2.0])
+    assert it <= 60 and not locked[1]
+    np.testing.assert_allclose(acc, [0.0, -8.0 / 3.0, -31.0 / 3.0], rtol=1e-12)
+    assert astar[1] == 5.0 and astar[2] == -18.0
+
+
+def test_a_push_weaker_than_friction_is_held():
+    """Face 2 slides west into face 1, which rests below its yield: face 1 holds (a = 0) and face 2,
+    pushing on it as on a wall, decelerates at m a* / (m + c) (Eq. 7a with a_1 = 0)."""
+    acc, _, locked, _ = solve_layer([0.0, 1.0, 1.0], [0.0, 0.0, -0.1], [0.0, 1.0, -2.5], [0.0, 2.0, 2.0])
+    assert locked[1] and acc[1] == 0.0
+    assert acc[2] == pytest.approx(-0.25, rel=1e-12)
 
 
 def test_upwind_fluxes_conserve_mass():
@@ -85,3 +105,48 @@ def test_face_masses_halve_their_neighbours():
     m = np.zeros(5)
     face_masses(np.array([1.0, 0.5, 0.0, 0.25]), 2.0, m)
     np.testing.assert_allclose(m, [1.0, 1.5, 0.5, 0.25, 0.25])
+
+
+def test_resting_volumes_are_in_static_equilibrium():
+    """Random layers with volumes at rest: every locked volume's force at rest is within friction."""
+    rng = np.random.default_rng(11)
+    for _ in range(100):
+        n = 15
+        m = rng.uniform(0.1, 2.0, n)
+        u = np.where(rng.uniform(size=n) < 0.5, 0.0, rng.uniform(-0.3, 0.3, n))
+        drive, fric = rng.uniform(-4.0, 6.0, n), rng.uniform(0.5, 4.0, n)
+        acc, _, locked, it = solve_layer(m, u, drive, fric)
+        assert it <= 60
+        for j in range(1, n):
+            if locked[j]:
+                assert acc[j] == 0.0 and u[j] == 0.0
+                force = m[j] * drive[j]
+                if acc[j - 1] > 0:
+                    force += 0.5 * (m[j - 1] + m[j]) * acc[j - 1]
+                if j + 1 < n and acc[j + 1] < 0:
+                    force += 0.5 * (m[j + 1] + m[j]) * acc[j + 1]
+                assert abs(force) <= m[j] * fric[j] * (1 + 1e-12)
+
+
+def test_continuity_gives_the_vertical_velocity():
+    """Column 0 (two full layers) sends mass F through its top layer into the empty column 1, where
+    it settles into layer 0: it moves down at F / (rho dx W dt) through the top of layer 0; the
+    element-centre value is half that. Column 0 stays full below, so its v is zero."""
+    m_full, area_rho_dt, F = 1.0, 2.0, 0.3
+    col = np.array([2.0, 0.0])
+    old, new = np.zeros((2, 2)), np.zeros((2, 2))
+    fill_fractions(col, m_full, old)
+    flux = np.zeros((2, 3))
+    flux[1, 1] = F                                # layer 1, face between the columns
+    v = np.zeros((2, 2))
+    out = apply_fluxes(flux, col, old, new, m_full, v, area_rho_dt)
+    assert out == 0.0 and col.tolist() == [2.0 - F, F]
+    np.testing.assert_allclose(v, [[0.0, -0.5 * F / area_rho_dt], [0.0, 0.0]], atol=1e-15)
+
+
+def test_faces_without_upwind_material_rest():
+    u = np.array([[0.0, 0.2, -0.1, 0.3], [0.0, 0.2, -0.1, -0.3]])
+    fill = np.array([[0.0, 1.0, 0.0], [1.0, 1.0, 1.0]])
+    release_empty_faces(u, fill)
+    # row 0: every face's upwind element is empty; row 1: all full, but nothing enters at the exit
+    assert u.tolist() == [[0.0, 0.0, 0.0, 0.0], [0.0, 0.2, -0.1, 0.0]]

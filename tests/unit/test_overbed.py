@@ -43,9 +43,17 @@ def test_eq2_solves_the_drag_ode():
 
 
 def test_ballistic_limit():
+    """A = 0 (no drag, or no relative velocity): free fall, u constant, v - g t."""
     u, v, X, Z = flight(1.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, G, 0.3)
-    assert (u, v) == (1.0, 2.0)
+    assert u == 1.0 and v == pytest.approx(2.0 - G * 0.3, rel=1e-15)
     assert X == pytest.approx(0.3) and Z == pytest.approx(0.6 - 0.5 * G * 0.09)
+
+
+def test_small_drag_joins_the_ballistic_limit():
+    """The drag solution tends to free fall as A -> 0 (both branches of `flight` agree)."""
+    drag = flight(1.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1e-7, G, 0.3)
+    free = flight(1.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, G, 0.3)
+    np.testing.assert_allclose(drag, free, rtol=1e-6, atol=1e-7)
 
 
 def test_drag_rate_gives_the_textbook_terminal_velocity():

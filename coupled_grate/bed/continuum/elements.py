@@ -30,8 +30,9 @@ The pressure term: Eq. 4 carries d(tau_xx - P)/dx, which Eq. 5 as printed drops.
 proportional to weight (Eq. 6), the yield condition of Eq. 5 alone is the same at every depth and
 in every column (tan(theta) against mu): a bed would translate as a rigid slab and no surface slope
 could ever relax. We keep the lithostatic part of Eq. 4, P = K rho_b g_n (h - y) (Savage & Hutter
-1989, K = 1: isotropic), whose gradient is the same per unit mass over the depth of a column. The
-scene's bed.earth_pressure = 0 recovers Eq. 5 exactly as printed.
+1989; K = 0.5 by default, Jaky's at-rest coefficient 1 - sin(phi) for phi = 30 deg), whose
+gradient is the same per unit mass over the depth of a column. The scene's bed.earth_pressure = 0
+recovers Eq. 5 exactly as printed.
 """
 import math
 
@@ -42,14 +43,20 @@ from .thomas import solve_tridiagonal
 MAX_ACTIVE_SET_ITERATIONS = 60
 
 
+EMPTY = 1e-12  # an element filled to less than this fraction carries no motion (its mass stays)
+
+
 @njit(cache=True)
 def fill_fractions(col_mass, m_full, fill):
-    """fill[i, j] = min(1, max(0, M_j / m_full - i)): the column stacked at constant density."""
+    """fill[i, j] = min(1, M_j / m_full - i): the column stacked at constant density. A fill below
+    EMPTY counts as empty: upwind transport empties an element only geometrically, and such a
+    remnant (its mass kept in M_j) would otherwise be carried, and accelerated, for ever."""
     ny, nx = fill.shape
     for j in range(nx):
         layers = col_mass[j] / m_full
         for i in range(ny):
-            fill[i, j] = min(1.0, max(0.0, layers - i))
+            f = layers - i
+            fill[i, j] = 0.0 if f < EMPTY else min(1.0, f)
 
 
 @njit(cache=True)
@@ -67,6 +74,13 @@ def face_drive(h, dx, g_sin, g_n, k_earth, drive):
 
 
 @njit(cache=True)
+def _pushes(a_up, a_down):
+    """Eq. 7: the upstream volume pushes the downstream one when it would accelerate faster (beyond
+    round-off, so that equal accelerations never flip the active set back and forth)."""
+    return a_up - a_down > 1e-12 * (abs(a_up) + abs(a_down))
+
+
+@njit(cache=True)
 def _assemble(m, astar, locked, acc, lower, diag, upper, rhs):
     """Eq. 5 + 7a/7b for one layer with the compression faces taken from the current `acc`."""
     n = m.shape[0]
@@ -79,11 +93,11 @@ def _assemble(m, astar, locked, acc, lower, diag, upper, rhs):
             continue
         cw = 0.0
         ce = 0.0
-        if j > 0 and m[j - 1] > 0.0 and acc[j - 1] > acc[j]:      # Eq. 7a: west neighbour pushes
+        if j > 0 and m[j - 1] > 0.0 and _pushes(acc[j - 1], acc[j]):      # Eq. 7a
             cw = 0.5 * (m[j - 1] + m[j])
             if not locked[j - 1]:
                 lower[j] = -cw
-        if j < n - 1 and m[j + 1] > 0.0 and acc[j] > acc[j + 1]:  # Eq. 7b: pushing the east one
+        if j < n - 1 and m[j + 1] > 0.0 and _pushes(acc[j], acc[j + 1]):  # Eq. 7b
             ce = 0.5 * (m[j + 1] + m[j])
             if not locked[j + 1]:
                 upper[j] = -ce
@@ -92,38 +106,44 @@ def _assemble(m, astar, locked, acc, lower, diag, upper, rhs):
 
 
 @njit(cache=True)
-def _release_locked(m, drive, fric, acc, locked, held, astar):
-    """Static yield: a resting element moves once weight + neighbour force exceed mu m g_n.
-    Index 0 is the back wall and `held` elements were found to stick in this solve: neither moves."""
+def _force_at_rest(j, m, drive, acc):
+    """Force [N] on volume j if it stays at rest: its weight and pressure, and the neighbours'
+    compression (Eq. 7a, 7b with a_j = 0)."""
     n = m.shape[0]
-    changed = False
-    for j in range(1, n):
-        if not locked[j] or held[j] or m[j] <= 0.0:
-            continue
-        force = m[j] * drive[j]
-        if j > 0 and m[j - 1] > 0.0 and acc[j - 1] > 0.0:
-            force += 0.5 * (m[j - 1] + m[j]) * acc[j - 1]
-        if j < n - 1 and m[j + 1] > 0.0 and acc[j + 1] < 0.0:
-            force += 0.5 * (m[j + 1] + m[j]) * acc[j + 1]
-        if abs(force) > m[j] * fric[j]:
-            locked[j] = False
-            astar[j] = drive[j] - fric[j] * math.copysign(1.0, force)
-            changed = True
-    return changed
+    force = m[j] * drive[j]
+    if j > 0 and m[j - 1] > 0.0 and _pushes(acc[j - 1], 0.0):
+        force += 0.5 * (m[j - 1] + m[j]) * acc[j - 1]
+    if j < n - 1 and m[j + 1] > 0.0 and _pushes(0.0, acc[j + 1]):
+        force += 0.5 * (m[j + 1] + m[j]) * acc[j + 1]
+    return force
 
 
 @njit(cache=True)
-def _hold_reversed(m, u, drive, fric, acc, locked, held, astar):
-    """Friction is a reaction: an element that yielded from rest in one direction but is driven the
-    other way by its neighbours' compression sticks instead (a = 0)."""
+def _update_resting(m, u, drive, fric, acc, locked, held, astar):
+    """Static yield and friction as a reaction, for the volumes at rest (u = 0) in this step.
+
+    A locked volume is released once its force at rest exceeds mu m g_n, towards that force. A
+    released one that the solve drives against its assumed direction is re-examined at rest, once
+    (`held` marks it, so the iteration ends): it sticks if friction can hold it, else it turns to the
+    direction of its force. Index 0 is the back wall. Returns whether anything changed."""
     changed = False
     for j in range(1, m.shape[0]):
-        if locked[j] or m[j] <= 0.0 or u[j] != 0.0 or fric[j] <= 0.0:
+        if m[j] <= 0.0 or u[j] != 0.0:
             continue
-        if acc[j] * (drive[j] - astar[j]) < 0.0:
-            locked[j] = True
+        if locked[j]:
+            force = _force_at_rest(j, m, drive, acc)
+            if abs(force) > m[j] * fric[j]:
+                locked[j] = False
+                astar[j] = drive[j] - fric[j] * math.copysign(1.0, force)
+                changed = True
+        elif not held[j] and fric[j] > 0.0 and acc[j] * (drive[j] - astar[j]) < 0.0:
+            force = _force_at_rest(j, m, drive, acc)
             held[j] = True
-            astar[j] = 0.0
+            if abs(force) <= m[j] * fric[j] or force * (drive[j] - astar[j]) > 0.0:
+                locked[j] = True
+                astar[j] = 0.0
+            else:
+                astar[j] = drive[j] - fric[j] * math.copysign(1.0, force)
             changed = True
     return changed
 
@@ -134,8 +154,9 @@ def layer_accelerations(m, u, drive, fric, acc, astar, locked, held, lower, diag
 
     m: masses [kg] of the volumes at faces 0..nx (0: the back wall, held at rest, pushing back on
     its neighbour through Eq. 7a); u: velocities [m/s]; drive, fric: per-mass driving acceleration
-    and friction capacity [m/s2] at each face. The active set (compression faces, resting elements)
-    is iterated to consistency. Returns the iterations used.
+    and friction capacity [m/s2] at each face. The active set (compression faces, resting volumes)
+    is iterated until it no longer changes. Returns the solves used (MAX_ACTIVE_SET_ITERATIONS + 1
+    if it did not settle: the caller counts those).
     """
     n = m.shape[0]
     for j in range(n):
@@ -159,16 +180,14 @@ def layer_accelerations(m, u, drive, fric, acc, astar, locked, held, lower, diag
             prev[j] = acc[j]
         _assemble(m, astar, locked, acc, lower, diag, upper, rhs)
         solve_tridiagonal(lower, diag, upper, rhs, acc, work)
-        changed = _hold_reversed(m, u, drive, fric, acc, locked, held, astar)
-        changed = _release_locked(m, drive, fric, acc, locked, held, astar) or changed
-        same = not changed
+        same = not _update_resting(m, u, drive, fric, acc, locked, held, astar)
         for j in range(n - 1):
-            if (prev[j] > prev[j + 1]) != (acc[j] > acc[j + 1]):
+            if _pushes(prev[j], prev[j + 1]) != _pushes(acc[j], acc[j + 1]):
                 same = False
                 break
         if same:
             return it + 1
-    return MAX_ACTIVE_SET_ITERATIONS
+    return MAX_ACTIVE_SET_ITERATIONS + 1
 
 
 @njit(cache=True)

@@ -8,6 +8,7 @@ import numpy as np
 from ...core.diagnostics import NumericalFailure
 from ..grates.vibrating import VibrationSchedule
 from . import stepper
+from .elements import fill_fractions
 from .overbed import FREE
 
 G = 9.81  # m/s2
@@ -43,7 +44,7 @@ class ContinuumBed:
         self.u, self.v = np.zeros(faces), np.zeros(centres)         # u on the element faces
         self.u_int, self.v_int = np.zeros(faces), np.zeros(centres)  # their time integrals [m]
         self._particles(64)
-        self.counters = np.zeros(4)
+        self.counters = np.zeros(stepper.N_COUNTERS)
         self.next_release = np.zeros(1, np.int64)
         self.initial_mass = float(self.col_mass.sum())
 
@@ -60,7 +61,7 @@ class ContinuumBed:
         else:  # wedge: h = h0 - x tan(alpha - theta), zero at x = length
             slope = math.tan(surface_angle - self.theta)
             h0 = length * slope
-            area = (h0 * span - 0.5 * slope * (np.minimum(b, length) ** 2 - a ** 2)) * (span > 0)
+            area = (h0 * span - 0.5 * slope * (b ** 2 - a ** 2)) * (span > 0)
         return self.pellets.bulk_density * self.width * area
 
     def _particles(self, capacity):
@@ -108,10 +109,14 @@ class ContinuumBed:
                 raise NumericalFailure(self._failure(status, i, j))
 
     def _failure(self, status, i, j):
-        where = f"layer {i}, near x = {j * self.dx:.4g} m, at t = {self.time:.6g} s"
+        t = f"t = {self.time:.6g} s"
+        column = f"column {j} (x = {(j + 0.5) * self.dx:.4g} m)"
         if status == stepper.GRID_FULL:
-            return (f"the bed reached the top of the grid in column {j} (x = {(j + 0.5) * self.dx:.4g} m) "
-                    f"at t = {self.time:.6g} s: raise bed.height")
+            return f"the bed reached the top of the grid in {column} at {t}: raise bed.height"
+        if status == stepper.NEGATIVE_MASS:
+            return (f"negative bed mass {self.col_mass[j]:.3e} kg in {column} at {t}: the step is too "
+                    "coarse for the motion; lower time.dt")
+        where = f"layer {i}, near x = {j * self.dx:.4g} m, at {t}"
         if status == stepper.NONFINITE:
             return f"non-finite solids velocity in {where}"
         return f"solids velocity above {stepper.U_DIVERGED} m/s (diverging) in {where}"
@@ -131,8 +136,9 @@ class ContinuumBed:
         return self.col_mass / (self.pellets.bulk_density * self.dx * self.width)
 
     def fill(self):
-        layers = self.col_mass[None, :] / (self.pellets.bulk_density * self.dx * self.dy * self.width)
-        return np.clip(layers - np.arange(self.ny)[:, None], 0.0, 1.0)
+        fill = np.empty((self.ny, self.nx))
+        fill_fractions(self.col_mass, self.pellets.bulk_density * self.dx * self.dy * self.width, fill)
+        return fill
 
     def outputs(self) -> dict:
         """The arrays recorded at each output time (`/tasks/<name>`, time first)."""
@@ -144,7 +150,8 @@ class ContinuumBed:
                 "bed_mass": b["bed"], "fed_mass": b["fed"], "out_bed_mass": b["out_bed"],
                 "out_particles_mass": b["out_particles"], "airborne_mass": b["airborne"],
                 "vibration_acceleration": self.vibration.at(self.time),
-                "substeps": self.counters[3]}
+                "substeps": self.counters[stepper.SUBSTEPS],
+                "unsettled_solves": self.counters[stepper.UNSETTLED]}
 
     def grid(self) -> dict:
         """Static description of the discretisation (`/grid` of the run file)."""

@@ -27,17 +27,31 @@ def drag_rate(diameter, mass, rho_gas, c_drag, du, dv):
 
 
 @njit(cache=True)
-def flight(u, v, X, Z, u_gas, v_gas, A, g, dt):
-    """One step of Eq. 2a, 2b (exact for constant A) and the positions they integrate to.
+def _phi1(x):
+    """(1 - e^-x) / x, stable down to x = 0."""
+    return -math.expm1(-x) / x if x > 1e-8 else 1.0 - 0.5 * x
 
-    Returns (u, v, X, Z) at t + dt. A = 0 is the ballistic limit."""
-    if A * dt < 1e-12:
-        return u, v, X + u * dt, Z + v * dt - 0.5 * g * dt * dt
-    e = math.exp(-A * dt)
-    v_term = v_gas - g / A
-    X_new = X + u_gas * dt + (u - u_gas) * (1.0 - e) / A
-    Z_new = Z + v_term * dt + (v - v_term) * (1.0 - e) / A
-    return u * e + u_gas * (1.0 - e), v * e + v_term * (1.0 - e), X_new, Z_new
+
+@njit(cache=True)
+def _phi2(x):
+    """(x - 1 + e^-x) / x^2, stable down to x = 0 (-> 1/2)."""
+    return (x + math.expm1(-x)) / (x * x) if x > 1e-3 else 0.5 - x / 6.0 + x * x / 24.0 - x ** 3 / 120.0
+
+
+@njit(cache=True)
+def flight(u, v, X, Z, u_gas, v_gas, A, g, dt):
+    """One step of Eq. 2a, 2b (exact for constant A) and the positions they integrate to:
+
+        u' = u e^{-A dt} + u_G (1 - e^{-A dt}),   v' = v e^{-A dt} + (v_G - g / A)(1 - e^{-A dt})
+
+    written with phi1 = (1 - e^{-x}) / x and phi2 = (x - 1 + e^{-x}) / x^2 (x = A dt) so that small
+    A loses no digits and A = 0 is free fall exactly. Returns (u, v, X, Z) at t + dt."""
+    x = A * dt
+    e = math.exp(-x)
+    p1, p2 = _phi1(x), _phi2(x)
+    X_new = X + u * dt * p1 + u_gas * dt * (1.0 - p1)
+    Z_new = Z + v * dt * p1 + v_gas * dt * (1.0 - p1) - g * dt * dt * p2
+    return u * e + u_gas * (1.0 - e), v * e + v_gas * (1.0 - e) - g * dt * p1, X_new, Z_new
 
 
 @njit(cache=True)

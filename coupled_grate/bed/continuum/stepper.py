@@ -15,16 +15,19 @@ import numpy as np
 from numba import njit
 
 from ..grates.vibrating import vibration_acceleration
-from .elements import (apply_fluxes, face_drive, face_masses, fill_fractions, horizontal_fluxes,
-                       layer_accelerations, release_empty_faces, update_velocity)
+from .elements import (MAX_ACTIVE_SET_ITERATIONS, apply_fluxes, face_drive, face_masses,
+                       fill_fractions, horizontal_fluxes, layer_accelerations, release_empty_faces,
+                       update_velocity)
 from .overbed import FLYING, FREE, SLIDING, drag_rate, flight, slide, surface, to_grate, to_world
 
-OK, NEED_CAPACITY, GRID_FULL, NONFINITE, DIVERGED = 0, 1, 2, 3, 4
+OK, NEED_CAPACITY, GRID_FULL, NONFINITE, DIVERGED, NEGATIVE_MASS = 0, 1, 2, 3, 4, 5
 WAVE_CFL = 0.9
 TRANSPORT_CFL = 0.5
 U_DIVERGED = 100.0  # m/s: no pellet bed moves this fast on a grate
-# counters[]: fed mass, mass out at the exit (bed), mass out of the domain (particles), sub-steps
-FED, OUT_BED, OUT_PARTICLES, SUBSTEPS = 0, 1, 2, 3
+# counters[]: fed mass, mass out at the exit (bed), mass out of the domain (particles), sub-steps,
+# layer solves whose active set did not settle within MAX_ACTIVE_SET_ITERATIONS
+FED, OUT_BED, OUT_PARTICLES, SUBSTEPS, UNSETTLED = 0, 1, 2, 3, 4
+N_COUNTERS = 5
 
 
 @njit(cache=True)
@@ -50,30 +53,40 @@ def _release(t0, t1, next_release, feed_interval, feed_start, feed_stop, pstate)
 @njit(cache=True)
 def _fly(q, px, py, pu, pv, ps, hcol, dx, dy, length, ct, st, theta, diameter, m_p,
          mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h):
-    """Advance particle q in flight by h; returns its new state (FREE means it left the domain).
+    """Advance particle q in flight by h (Eq. 2a, 2b). Returns (state, time left [s]): FREE if it
+    left the domain, SLIDING with the time left after it landed, or FLYING.
 
-    On impact the normal velocity w < 0 is replaced by -e w and, friction being a reaction to the
-    normal force (Sousa & Azevedo Fig. 1, Eq. 3), the impulsive normal force m (1 + e)|w| takes up
-    to mu_d (1 + e)|w| off the tangential speed (Coulomb friction over the impact)."""
+    The landing point is interpolated between the last position above the surface and the first
+    below it. On impact the normal velocity w < 0 is replaced by -e w and, friction being a reaction
+    to the normal force (Sousa & Azevedo Fig. 1, Eq. 3), the impulsive normal force m (1 + e)|w|
+    takes up to mu_d (1 + e)|w| off the tangential speed (Coulomb friction over the impact)."""
     speed = math.sqrt(pu[q] ** 2 + pv[q] ** 2) + g * h
     n = max(1, int(math.ceil(speed * h / (0.5 * min(dx, dy)))))
     hp = h / n
     X, Z = to_world(px[q], py[q], ct, st)
     u, v = pu[q], pv[q]
-    for _ in range(n):
+    above = py[q] - surface(px[q], hcol, dx)[0]
+    for step in range(n):
+        X0, Z0, u0, v0 = X, Z, u, v
         A = drag_rate(diameter, m_p, rho_gas, c_drag, u_gas - u, v_gas - v)
         u, v, X, Z = flight(u, v, X, Z, u_gas, v_gas, A, g, hp)
         x, y = to_grate(X, Z, ct, st)
         if x >= length:
-            return FREE
+            return FREE, 0.0
         if x < 0.0:                       # back wall at the feeder end: loses its x velocity
             x = 0.0
             vx = u * ct - v * st
             u -= vx * ct
             v += vx * st
             X, Z = to_world(x, y, ct, st)
-        hs, slope = surface(x, hcol, dx)
-        if y <= hs:
+        below = y - surface(x, hcol, dx)[0]
+        if below <= 0.0:
+            f = above / (above - below) if above > 0.0 else 0.0
+            X, Z = X0 + f * (X - X0), Z0 + f * (Z - Z0)
+            u, v = u0 + f * (u - u0), v0 + f * (v - v0)
+            x, y = to_grate(X, Z, ct, st)
+            x = min(max(x, 0.0), length * (1.0 - 1e-12))
+            hs, slope = surface(x, hcol, dx)
             alpha = theta - math.atan(slope)
             ca, sa = math.cos(alpha), math.sin(alpha)
             s = u * ca - v * sa           # along the surface, downhill positive
@@ -85,12 +98,14 @@ def _fly(q, px, py, pu, pv, ps, hcol, dx, dy, length, ct, st, theta, diameter, m
             if w * w < g * diameter:      # rebound lower than d/2: it slides (Eq. 3)
                 ps[q] = s
                 pv[q] = 0.0               # from now on: the count of rests (see _slide)
-                return SLIDING
+                return SLIDING, (1.0 - f) * hp + (n - 1 - step) * hp
             u, v = s * ca + w * sa, -s * sa + w * ca
             X, Z = to_world(x, hs, ct, st)
+            below = 0.0
+        above = below
     px[q], py[q] = to_grate(X, Z, ct, st)
     pu[q], pv[q] = u, v
-    return FLYING
+    return FLYING, 0.0
 
 
 @njit(cache=True)
@@ -102,6 +117,8 @@ def _slide(q, px, py, pv, ps, hcol, dx, length, theta, mu_d, g, h):
     time it is trapped in a hollow of the surface and is deposited at its bottom (pv counts these
     rests while the particle slides; it holds no velocity then). One sliding into the back wall is
     deposited in the corner (column 0)."""
+    if h <= 0.0:
+        return -2
     n = max(1, int(math.ceil(abs(ps[q]) * h / (0.5 * dx) + 1e-12)))
     hp = h / n
     nx = hcol.shape[0]
@@ -134,13 +151,14 @@ def _particles(px, py, pu, pv, ps, pstate, col_mass, hcol, counters, dx, dy, len
                diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h):
     ct, st = math.cos(theta), math.sin(theta)
     for q in range(pstate.shape[0]):
+        left = h
         if pstate[q] == FLYING:
-            pstate[q] = _fly(q, px, py, pu, pv, ps, hcol, dx, dy, length, ct, st, theta,
-                             diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h)
+            pstate[q], left = _fly(q, px, py, pu, pv, ps, hcol, dx, dy, length, ct, st, theta,
+                                   diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h)
             if pstate[q] == FREE:
                 counters[OUT_PARTICLES] += m_p
         if pstate[q] == SLIDING:
-            where = _slide(q, px, py, pv, ps, hcol, dx, length, theta, mu_d, g, h)
+            where = _slide(q, px, py, pv, ps, hcol, dx, length, theta, mu_d, g, left)
             if where == -1:
                 pstate[q] = FREE
                 counters[OUT_PARTICLES] += m_p
@@ -151,7 +169,8 @@ def _particles(px, py, pu, pv, ps, pstate, col_mass, hcol, counters, dx, dy, len
 
 @njit(cache=True)
 def _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, acc, astar, locked,
-         held, lower, diag, upper, rhs, work, prev, g_sin, mu, k_earth, m_full, m_line, dx, area_rho, h):
+         held, lower, diag, upper, rhs, work, prev, counters, g_sin, mu, k_earth, m_full, m_line, dx,
+         area_rho, h):
     """One sub-step of the element momentum balance and continuity; returns the mass out [kg].
 
     u: (ny, nx + 1) face velocities; g_n, drive, fric: (nx + 1) at the faces; area_rho = rho_b dx W."""
@@ -174,12 +193,59 @@ def _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, ac
         return 0.0
     for i in range(ny):
         face_masses(fill_old[i], m_full, m)
-        layer_accelerations(m, u[i], drive, fric, acc, astar, locked, held, lower, diag, upper, rhs,
-                            work, prev)
+        solves = layer_accelerations(m, u[i], drive, fric, acc, astar, locked, held, lower, diag,
+                                     upper, rhs, work, prev)
+        if solves > MAX_ACTIVE_SET_ITERATIONS:
+            counters[UNSETTLED] += 1
         update_velocity(u[i], acc, m, h)
     release_empty_faces(u, fill_old)
     horizontal_fluxes(u, fill_old, m_line, h, flux)
     return apply_fluxes(flux, col_mass, fill_old, fill_new, m_full, v, area_rho * h)
+
+
+@njit(cache=True)
+def _substeps(col_mass, u, hcol, dt, dx, area_rho, g_sin, g_n_max, mu, k_earth):
+    """Sub-steps needed in a step of dt: a pressure wave sqrt(K g_n h) may cross WAVE_CFL of an
+    element per sub-step, and the fastest face, with what it can gain in the step (the largest
+    acceleration weight, pressure and friction allow), TRANSPORT_CFL of one."""
+    nx = col_mass.shape[0]
+    hmax = 0.0
+    slope = 0.0
+    for j in range(nx):
+        hcol[j] = col_mass[j] / area_rho
+        hmax = max(hmax, hcol[j])
+        if j > 0:
+            slope = max(slope, abs(hcol[j] - hcol[j - 1]) / dx)
+    umax = 0.0
+    for i in range(u.shape[0]):
+        for k in range(u.shape[1]):
+            umax = max(umax, abs(u[i, k]))
+    a_max = abs(g_sin) + k_earth * g_n_max * slope + mu * g_n_max
+    wave = math.sqrt(k_earth * g_n_max * hmax)
+    return max(1, int(math.ceil(max(wave * dt / (WAVE_CFL * dx),
+                                    (umax + a_max * dt) * dt / (TRANSPORT_CFL * dx)))))
+
+
+@njit(cache=True)
+def _check_and_integrate(u, v, u_int, v_int, col_mass, m_full, h):
+    """Stop on a non-finite or diverging velocity or a negative column mass (never clipped);
+    otherwise add the sub-step to the velocity integrals. Returns (status, layer, face or column)."""
+    ny, nxp1 = u.shape
+    for j in range(nxp1 - 1):
+        if col_mass[j] < -1e-12 * m_full:
+            return NEGATIVE_MASS, 0, j
+    for i in range(ny):
+        for k in range(nxp1):
+            if not math.isfinite(u[i, k]):
+                return NONFINITE, i, k
+            if abs(u[i, k]) > U_DIVERGED:
+                return DIVERGED, i, k
+            u_int[i, k] += u[i, k] * h
+        for j in range(nxp1 - 1):
+            if not math.isfinite(v[i, j]):
+                return NONFINITE, i, j
+            v_int[i, j] += v[i, j] * h
+    return OK, 0, 0
 
 
 @njit(cache=True)
@@ -193,7 +259,7 @@ def advance(n_steps, step0, dt, col_mass, u, v, u_int, v_int, px, py, pu, pv, ps
     u, u_int: (ny, nx + 1) on the faces; v, v_int: (ny, nx) at the element centres.
     Returns (status, steps done, i, j): status OK, or NEED_CAPACITY (particle arrays full, nothing
     of that step done), GRID_FULL (column j reached the grid top), NONFINITE / DIVERGED (layer i,
-    face or column j).
+    face or column j), NEGATIVE_MASS (column j).
     """
     ny, nx = v.shape
     dx = length / nx
@@ -226,18 +292,10 @@ def advance(n_steps, step0, dt, col_mass, u, v, u_int, v_int, px, py, pu, pv, ps
             px[q], py[q], pu[q], pv[q], ps[q], pstate[q] = feed_x, feed_y, feed_u, feed_v, 0.0, FLYING
             counters[FED] += m_p
             next_release[0] += 1
-        hmax = 0.0
-        umax = 0.0
-        for j in range(nx):
-            hmax = max(hmax, col_mass[j] / (rho_b * dx * width))
-        for i in range(ny):
-            for k in range(nx + 1):
-                umax = max(umax, abs(u[i, k]))
-        wave = math.sqrt(k_earth * (g_cos + amp) * hmax)
-        n_sub = max(1, int(math.ceil(max(wave * dt / (WAVE_CFL * dx), umax * dt / (TRANSPORT_CFL * dx)))))
+        n_sub = _substeps(col_mass, u, hcol, dt, dx, rho_b * dx * width, g_sin, g_cos + amp, mu, k_earth)
         h = dt / n_sub
-        for k in range(n_sub):
-            tm = t + (k + 0.5) * h
+        for sub in range(n_sub):
+            tm = t + (sub + 0.5) * h
             a_v = vibration_acceleration(tm, vib_law, vib_r, vib_f, vib_period, vib_on, vib_start, vib_cycles)
             for k in range(nx + 1):
                 g_n[k] = max(0.0, g_cos + a_v * (1.0 - (1.0 - vib_exit_ratio) * k / nx))
@@ -252,17 +310,10 @@ def advance(n_steps, step0, dt, col_mass, u, v, u_int, v_int, px, py, pu, pv, ps
             fill_fractions(col_mass, m_full, fill_old)
             counters[OUT_BED] += _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n,
                                       m, acc, astar, locked, held, lower, diag, upper, rhs, work, prev,
-                                      g_sin, mu, k_earth, m_full, m_line, dx, rho_b * dx * width, h)
-            for i in range(ny):
-                for k in range(nx + 1):
-                    if not math.isfinite(u[i, k]):
-                        return NONFINITE, n, i, k
-                    if abs(u[i, k]) > U_DIVERGED:
-                        return DIVERGED, n, i, k
-                    u_int[i, k] += u[i, k] * h
-                for j in range(nx):
-                    if not math.isfinite(v[i, j]):
-                        return NONFINITE, n, i, j
-                    v_int[i, j] += v[i, j] * h
+                                      counters, g_sin, mu, k_earth, m_full, m_line, dx,
+                                      rho_b * dx * width, h)
+            status, i, j = _check_and_integrate(u, v, u_int, v_int, col_mass, m_full, h)
+            if status != OK:
+                return status, n, i, j
         counters[SUBSTEPS] += n_sub
     return OK, n_steps, 0, 0
