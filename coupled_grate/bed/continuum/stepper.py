@@ -171,7 +171,8 @@ def _particles(px, py, pu, pv, ps, pstate, col_mass, hcol, counters, dx, dy, len
 def _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, acc, astar, locked,
          held, lower, diag, upper, rhs, work, prev, counters, g_sin, mu, k_earth, m_full, m_line, dx,
          area_rho, h):
-    """One sub-step of the element momentum balance and continuity; returns the mass out [kg].
+    """One sub-step of the element momentum balance and continuity; returns (mass out [kg], whether
+    anything moved).
 
     u: (ny, nx + 1) face velocities; g_n, drive, fric: (nx + 1) at the faces; area_rho = rho_b dx W."""
     ny, nxp1 = u.shape
@@ -190,7 +191,8 @@ def _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, ac
                     at_rest = False
     if at_rest:                          # every volume resting below its yield: nothing moves
         v[:, :] = 0.0
-        return 0.0
+        return 0.0, False
+    fill_fractions(col_mass, m_full, fill_old)
     for i in range(ny):
         face_masses(fill_old[i], m_full, m)
         solves = layer_accelerations(m, u[i], drive, fric, acc, astar, locked, held, lower, diag,
@@ -200,7 +202,7 @@ def _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, ac
         update_velocity(u[i], acc, m, h)
     release_empty_faces(u, fill_old)
     horizontal_fluxes(u, fill_old, m_line, h, flux)
-    return apply_fluxes(flux, col_mass, fill_old, fill_new, m_full, v, area_rho * h)
+    return apply_fluxes(flux, col_mass, fill_old, fill_new, m_full, v, area_rho * h), True
 
 
 @njit(cache=True)
@@ -307,13 +309,13 @@ def advance(n_steps, step0, dt, col_mass, u, v, u_int, v_int, px, py, pu, pv, ps
                 hcol[j] = col_mass[j] / (rho_b * dx * width)
                 if col_mass[j] > ny * m_full * (1.0 + 1e-12):
                     return GRID_FULL, n, ny - 1, j
-            fill_fractions(col_mass, m_full, fill_old)
-            counters[OUT_BED] += _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n,
-                                      m, acc, astar, locked, held, lower, diag, upper, rhs, work, prev,
-                                      counters, g_sin, mu, k_earth, m_full, m_line, dx,
-                                      rho_b * dx * width, h)
-            status, i, j = _check_and_integrate(u, v, u_int, v_int, col_mass, m_full, h)
-            if status != OK:
-                return status, n, i, j
+            out, moved = _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, acc,
+                              astar, locked, held, lower, diag, upper, rhs, work, prev, counters,
+                              g_sin, mu, k_earth, m_full, m_line, dx, rho_b * dx * width, h)
+            counters[OUT_BED] += out
+            if moved:
+                status, i, j = _check_and_integrate(u, v, u_int, v_int, col_mass, m_full, h)
+                if status != OK:
+                    return status, n, i, j
         counters[SUBSTEPS] += n_sub
     return OK, n_steps, 0, 0
