@@ -1,0 +1,76 @@
+"""Soft-sphere contact laws of the dissertation (section 4.1), one pair at a time.
+
+Normal: linear spring-dashpot, F^n = k^n delta n - gamma^n v^n (Eq. 4-4 to 4-6), with the damping of
+each pair computed from the restitution coefficient e_n and the pair's effective mass (Eq. 4-12),
+so e_n is the same for every pair; contact time t_n from Eq. 4-13. Tangential: Cundall-Strack spring
+with history plus an optional dashpot, capped by Coulomb friction (Eq. 4-7 to 4-9).
+
+2-D conventions: n points from j to i; the tangent is t = z x n = (-n_y, n_x); the tangential
+spring is a scalar xi along t, so it turns with the contact by construction (in the plane the
+tangent space of a contact is one-dimensional). Walls are pairs with infinite mass (m_eff = m_i).
+"""
+import math
+
+from numba import njit
+
+
+@njit(cache=True)
+def damping_for_restitution(e_n, k_n, m_eff):
+    """gamma^n [kg/s] giving restitution e_n for stiffness k_n [N/m] and effective mass m_eff [kg]:
+    Eq. 4-12 solved for gamma, gamma = 2 m_eff sqrt(k_n / m_eff) c / sqrt(1 + c^2), c = -ln(e_n) / pi."""
+    c = -math.log(e_n) / math.pi
+    return 2.0 * m_eff * math.sqrt(k_n / m_eff) * c / math.sqrt(1.0 + c * c)
+
+
+@njit(cache=True)
+def contact_time(k_n, gamma_n, m_eff):
+    """t_n [s] of Eq. 4-13: pi / sqrt(k_n / m_eff - (gamma_n / (2 m_eff))^2)."""
+    return math.pi / math.sqrt(k_n / m_eff - (gamma_n / (2.0 * m_eff)) ** 2)
+
+
+@njit(cache=True)
+def restitution(k_n, gamma_n, m_eff):
+    """e_n of Eq. 4-12 for a pair: exp(-gamma / (2 m) t_n)."""
+    return math.exp(-gamma_n / (2.0 * m_eff) * contact_time(k_n, gamma_n, m_eff))
+
+
+@njit(cache=True)
+def damping_coefficient(e_n, k_n):
+    """C [kg^0.5 / s] with gamma^n = C sqrt(m_eff) for restitution e_n: Eq. 4-12 solved once per
+    material pair, so that each contact needs only a square root."""
+    c = -math.log(e_n) / math.pi
+    return 2.0 * math.sqrt(k_n) * c / math.sqrt(1.0 + c * c)
+
+
+@njit(cache=True)
+def pair_force(nx, ny, delta, dvx, dvy, spin, m_eff, xi, k_n, damp, k_t, gamma_t_ratio, mu, dt):
+    """Force on i from one contact, and its new tangential spring.
+
+    nx, ny: unit normal from j to i; delta [m] > 0: overlap (Eq. 4-4); dvx, dvy: v_i - v_j [m/s] at
+    the centres (for a wall, minus the wall's velocity at the contact point); spin = r_i w_i + r_j w_j
+    [m/s]; m_eff [kg]; xi [m]: tangential spring before the step; k_n [N/m]; damp: C of
+    `damping_coefficient` (gamma^n = C sqrt(m_eff), Eq. 4-12); k_t [N/m]; gamma_t_ratio: the
+    tangential dashpot as a fraction of the normal one; mu: Coulomb coefficient; dt [s].
+    Returns (F_n, F_t, xi_new): F_n along n, F_t along t = (-n_y, n_x) [N]; the torque on i is
+    -r_i F_t (and on j, -r_j F_t: the same sense)."""
+    gamma_n = damp * math.sqrt(m_eff)
+    v_n = dvx * nx + dvy * ny                       # > 0: separating (Eq. 4-5)
+    f_n = k_n * delta - gamma_n * v_n               # Eq. 4-6
+    v_t = dvx * -ny + dvy * nx - spin               # contact-point slip along t (Eq. 4-7, 4-8)
+    xi_new = xi + v_t * dt
+    f_t = -k_t * xi_new - gamma_t_ratio * gamma_n * v_t
+    cap = mu * abs(f_n)                             # Eq. 4-9: Coulomb limit
+    if abs(f_t) > cap:
+        f_t = math.copysign(cap, f_t)
+        xi_new = -f_t / k_t if k_t > 0.0 else 0.0   # the spring truncated to what friction holds
+    return f_n, f_t, xi_new
+
+
+def tangential_stiffness(ratio, k_n, t_n, m_eff):
+    """Eq. 4-10: k^t = kappa m_eff pi^2 / t_n^2 [N/m] with kappa the tangential-to-normal ratio."""
+    return ratio * m_eff * math.pi ** 2 / t_n ** 2
+
+
+def stiffness_ratio(nu_i, G_i, nu_j, G_j):
+    """Eq. 4-11 (Di Maio & Di Renzo): [(1-nu_i)/G_i + (1-nu_j)/G_j] / [(1-nu_i/2)/G_i + (1-nu_j/2)/G_j]."""
+    return ((1 - nu_i) / G_i + (1 - nu_j) / G_j) / ((1 - 0.5 * nu_i) / G_i + (1 - 0.5 * nu_j) / G_j)

@@ -1,0 +1,123 @@
+"""A DEM particle system: arrays, materials, walls, a box, and stepping (no scene, no files).
+
+Units SI. Spheres (mass rho 4/3 pi r^3, inertia 2/5 m r^2) moving in the x-y plane, or discs of a
+given thickness (rho pi r^2 t, 1/2 m r^2). Gravity (gx, gy) [m/s2].
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import engine
+from .contact import contact_time, damping_coefficient
+
+
+class Material:
+    """Contact parameters of one kind of pair: k_n [N/m], e_n, tangential-to-normal ratio kappa
+    (Eq. 4-10 gives k_t = kappa k_n / (1 + c^2), c = -ln(e_n)/pi, for every pair), the tangential
+    dashpot as a fraction of the normal one, and the Coulomb coefficient mu."""
+
+    def __init__(self, k_n, e_n, mu, kappa=2.0 / 7.0, gamma_t_ratio=0.0):
+        if not 0.0 < e_n <= 1.0:
+            raise ValueError(f"restitution e_n = {e_n}: allowed 0 < e_n <= 1")
+        self.k_n, self.e_n, self.mu, self.kappa, self.gamma_t_ratio = k_n, e_n, mu, kappa, gamma_t_ratio
+        c = -math.log(e_n) / math.pi
+        self.damp = damping_coefficient(e_n, k_n) if e_n < 1.0 else 0.0
+        self.k_t = kappa * k_n / (1.0 + c * c)
+
+    def row(self):
+        return [self.k_n, self.damp, self.k_t, self.gamma_t_ratio, self.mu]
+
+    def contact_time(self, m_eff):
+        """t_n [s] of Eq. 4-13 for a pair of effective mass m_eff [kg]."""
+        return contact_time(self.k_n, self.damp * math.sqrt(m_eff), m_eff)
+
+
+class ParticleSystem:
+    """Particles in a box [x0, x1] x [y0, y1] with segment walls; `step(n)` advances n steps of dt."""
+
+    def __init__(self, x, y, r, rho, *, pp: Material, pw: Material, box, walls=(), gravity=(0.0, -9.81),
+                 dt=None, safety=0.02, slots=8, parallel=False, shape="sphere", thickness=None):
+        n = len(x)
+        self.n = n
+        self.x, self.y = np.array(x, float), np.array(y, float)
+        self.r = np.broadcast_to(np.asarray(r, float), (n,)).copy()
+        if shape == "sphere":
+            self.m = rho * 4.0 / 3.0 * np.pi * self.r ** 3
+            self.inertia = 0.4 * self.m * self.r ** 2
+        elif shape == "disc":
+            self.m = rho * np.pi * self.r ** 2 * thickness
+            self.inertia = 0.5 * self.m * self.r ** 2
+        else:
+            raise ValueError(f"shape = {shape!r}: allowed 'sphere', 'disc'")
+        self.vx, self.vy, self.w = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.pid = np.arange(n, dtype=np.int64)
+        self.hid = np.full((n, slots), engine.EMPTY, np.int64)
+        self.hxi = np.zeros((n, slots))
+        self.seen = np.zeros((n, slots), np.bool_)
+        self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.pvx, self.pvy, self.pw_ = np.zeros(n), np.zeros(n), np.zeros(n)   # predicted velocities
+        self.status = np.zeros(n, np.int64)
+        self.nxt = np.zeros(n, np.int64)
+        self.mat = np.array([pp.row(), pw.row()])
+        self.pp, self.pw = pp, pw
+        self.walls = np.array(walls, float).reshape(-1, 6)
+        self.gx, self.gy = gravity
+        self.box = box
+        self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*box, float(self.r.max()))
+        self.t_n = self.smallest_contact_time()
+        self.dt = safety * self.t_n if dt is None else float(dt)
+        if self.dt > 0.2 * self.t_n:
+            raise ValueError(f"dt = {self.dt:.3g} s exceeds the stability limit of the contacts: "
+                             f"allowed dt <= t_n / 5 = {0.2 * self.t_n:.3g} s (Eq. 4-13)")
+        self.parallel = parallel
+        self.steps = 0
+        self._forces()
+
+    def smallest_contact_time(self):
+        """The shortest t_n (Eq. 4-13) of any pair: the two lightest particles, or the lightest on a wall."""
+        m = np.sort(self.m)
+        pair = self.pp.contact_time(m[0] * m[1] / (m[0] + m[1])) if self.n > 1 else np.inf
+        return min(pair, self.pw.contact_time(m[0]))
+
+    def _forces(self):
+        engine.build_cells(self.x, self.y, self.n, self.box[0], self.box[1], self.cell, self.ncx,
+                           self.ncy, self.head, self.nxt)
+        f = engine.forces_parallel if self.parallel else engine.forces_serial
+        f(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.pid, self.hid, self.hxi,
+          self.seen, self.head, self.nxt, self.box[0], self.box[1], self.cell, self.ncx, self.ncy,
+          self.walls, self.mat, 0.0, self.fx, self.fy, self.tq, self.status)
+
+    def step(self, n_steps):
+        status, done = engine.run_steps(
+            n_steps, self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.inertia,
+            self.pid, self.hid, self.hxi, self.seen, self.head, self.nxt, self.fx, self.fy, self.tq,
+            self.status, self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.mat,
+            self.gx, self.gy, self.dt, self.parallel, self.pvx, self.pvy, self.pw_)
+        self.steps += done
+        if status == engine.TOO_MANY_CONTACTS:
+            raise RuntimeError(f"a particle has more than {self.hid.shape[1]} contacts at step {self.steps}")
+        if status == engine.NONFINITE:
+            raise RuntimeError(f"non-finite velocity at step {self.steps}")
+
+    def kinetic_energy(self):
+        return float(0.5 * np.sum(self.m * (self.vx ** 2 + self.vy ** 2)) + 0.5 * np.sum(self.inertia * self.w ** 2))
+
+    def elastic_energy(self):
+        """Energy [J] stored in the normal springs, 1/2 k_n delta^2 over every contact (pairs by
+        brute force: for checks on small systems) and in the tangential springs, 1/2 k_t xi^2 (each
+        pair's spring is held by both particles: counted once)."""
+        dx = self.x[:, None] - self.x[None, :]
+        dy = self.y[:, None] - self.y[None, :]
+        delta = (self.r[:, None] + self.r[None, :]) - np.hypot(dx, dy)
+        np.fill_diagonal(delta, 0.0)
+        e = 0.25 * self.pp.k_n * np.sum(np.clip(delta, 0.0, None) ** 2)
+        for ax, ay, bx, by, _, _ in self.walls:
+            ex, ey = bx - ax, by - ay
+            u = np.clip(((self.x - ax) * ex + (self.y - ay) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
+            d = np.hypot(self.x - ax - u * ex, self.y - ay - u * ey)
+            e += 0.5 * self.pw.k_n * np.sum(np.clip(self.r - d, 0.0, None) ** 2)
+        pair = self.hid >= 0
+        e += 0.25 * self.pp.k_t * np.sum(self.hxi[pair] ** 2) + 0.5 * self.pw.k_t * np.sum(self.hxi[~pair & (self.hid != engine.EMPTY)] ** 2)
+        return float(e)
