@@ -37,7 +37,7 @@ def build_cells(x, y, n, x0, y0, size, ncx, ncy, head, nxt):
         head[c] = i
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _slot(hid, i, key):
     """The history slot of particle i for `key`, a fresh one if new, or -1 if all are taken."""
     free = -1
@@ -49,98 +49,99 @@ def _slot(hid, i, key):
     return free
 
 
-@njit(cache=True)
-def _particle_forces(i, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size,
-                     ncx, ncy, walls, mat, dt, fx, fy, tq):
-    """All contact forces and the torque on particle i; returns a status."""
-    f_x = 0.0
-    f_y = 0.0
-    t_z = 0.0
-    for s in range(hid.shape[1]):
-        seen[i, s] = False
-    cx = min(max(int((x[i] - x0) / size), 0), ncx - 1)
-    cy = min(max(int((y[i] - y0) / size), 0), ncy - 1)
-    for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-        for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-            j = head[gy * ncx + gx]
-            while j >= 0:
-                if j != i:
+@njit(cache=True, inline="always")
+def _wall_contact(i, k, x, y, r, walls):
+    """(overlap, n_x, n_y) of particle i with wall segment k at its closest point; overlap <= 0 if
+    they do not touch."""
+    ax, ay = walls[k, 0], walls[k, 1]
+    ex, ey = walls[k, 2] - ax, walls[k, 3] - ay
+    u = min(max(((x[i] - ax) * ex + (y[i] - ay) * ey) / (ex * ex + ey * ey), 0.0), 1.0)
+    dx = x[i] - (ax + u * ex)
+    dy = y[i] - (ay + u * ey)
+    d2 = dx * dx + dy * dy
+    if d2 >= r[i] * r[i] or d2 <= 0.0:
+        return 0.0, 0.0, 0.0
+    dist = math.sqrt(d2)
+    return r[i] - dist, dx / dist, dy / dist
+
+
+def _forces(n, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size, ncx, ncy,
+            walls, mat, dt, fx, fy, tq, status):
+    """All contact forces and torques (one particle per iteration, written only by it). Compiled
+    twice below, serial and with `prange`; the loop body is inline so that no per-particle call
+    passes (and reference-counts) the arrays."""
+    n_slots = hid.shape[1]
+    for i in prange(n):
+        f_x = 0.0
+        f_y = 0.0
+        t_z = 0.0
+        bad = False
+        for s in range(n_slots):
+            seen[i, s] = False
+        cx = min(max(int((x[i] - x0) / size), 0), ncx - 1)
+        cy = min(max(int((y[i] - y0) / size), 0), ncy - 1)
+        for gy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for gx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                j = head[gy * ncx + gx]
+                while j >= 0:
                     dx = x[i] - x[j]
                     dy = y[i] - y[j]
                     d2 = dx * dx + dy * dy
                     reach = r[i] + r[j]
-                    if d2 < reach * reach and d2 > 0.0:
+                    if j != i and d2 < reach * reach and d2 > 0.0:
                         s = _slot(hid, i, pid[j])
                         if s < 0:
-                            return TOO_MANY_CONTACTS
-                        dist = math.sqrt(d2)
-                        nx_ = dx / dist
-                        ny_ = dy / dist
-                        m_eff = m[i] * m[j] / (m[i] + m[j])
-                        xi = hxi[i, s] if hid[i, s] == pid[j] else 0.0
-                        delta = reach - dist
-                        arm_i = r[i] - 0.5 * delta            # lever arms to the contact point, the
-                        arm_j = r[j] - 0.5 * delta            # middle of the overlap (conserves L)
-                        f_n, f_t, xi = pair_force(nx_, ny_, delta, vx[i] - vx[j], vy[i] - vy[j],
-                                                  arm_i * w[i] + arm_j * w[j], m_eff, xi, mat[0, K_N],
-                                                  mat[0, DAMP], mat[0, K_T], mat[0, GAMMA_T], mat[0, MU], dt)
-                        hid[i, s] = pid[j]
-                        hxi[i, s] = xi
-                        seen[i, s] = True
-                        f_x += f_n * nx_ - f_t * ny_
-                        f_y += f_n * ny_ + f_t * nx_
-                        t_z -= arm_i * f_t
-                j = nxt[j]
-    for k in range(walls.shape[0]):
-        ax, ay, bx, by, wvx, wvy = walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3], walls[k, 4], walls[k, 5]
-        ex, ey = bx - ax, by - ay
-        u = ((x[i] - ax) * ex + (y[i] - ay) * ey) / (ex * ex + ey * ey)
-        u = min(max(u, 0.0), 1.0)
-        dx = x[i] - (ax + u * ex)
-        dy = y[i] - (ay + u * ey)
-        d2 = dx * dx + dy * dy
-        if d2 < r[i] * r[i] and d2 > 0.0:
-            key = -(k + 1)
-            s = _slot(hid, i, key)
-            if s < 0:
-                return TOO_MANY_CONTACTS
-            dist = math.sqrt(d2)
-            nx_ = dx / dist
-            ny_ = dy / dist
-            xi = hxi[i, s] if hid[i, s] == key else 0.0
-            f_n, f_t, xi = pair_force(nx_, ny_, r[i] - dist, vx[i] - wvx, vy[i] - wvy, r[i] * w[i],
-                                      m[i], xi, mat[1, K_N], mat[1, DAMP], mat[1, K_T], mat[1, GAMMA_T],
-                                      mat[1, MU], dt)
-            hid[i, s] = key
-            hxi[i, s] = xi
-            seen[i, s] = True
-            f_x += f_n * nx_ - f_t * ny_
-            f_y += f_n * ny_ + f_t * nx_
-            t_z -= r[i] * f_t
-    for s in range(hid.shape[1]):                 # contacts that ended lose their spring
-        if not seen[i, s]:
-            hid[i, s] = EMPTY
-            hxi[i, s] = 0.0
-    fx[i] = f_x
-    fy[i] = f_y
-    tq[i] = t_z
-    return OK
+                            bad = True
+                        else:
+                            dist = math.sqrt(d2)
+                            nx_ = dx / dist
+                            ny_ = dy / dist
+                            delta = reach - dist
+                            arm_i = r[i] - 0.5 * delta     # lever arms to the contact point, the
+                            arm_j = r[j] - 0.5 * delta     # middle of the overlap (conserves L)
+                            xi = hxi[i, s] if hid[i, s] == pid[j] else 0.0
+                            f_n, f_t, xi = pair_force(nx_, ny_, delta, vx[i] - vx[j], vy[i] - vy[j],
+                                                      arm_i * w[i] + arm_j * w[j],
+                                                      m[i] * m[j] / (m[i] + m[j]), xi, mat[0, K_N],
+                                                      mat[0, DAMP], mat[0, K_T], mat[0, GAMMA_T],
+                                                      mat[0, MU], dt)
+                            hid[i, s] = pid[j]
+                            hxi[i, s] = xi
+                            seen[i, s] = True
+                            f_x += f_n * nx_ - f_t * ny_
+                            f_y += f_n * ny_ + f_t * nx_
+                            t_z -= arm_i * f_t
+                    j = nxt[j]
+        for k in range(walls.shape[0]):
+            delta, nx_, ny_ = _wall_contact(i, k, x, y, r, walls)
+            if delta > 0.0:
+                key = -(k + 1)
+                s = _slot(hid, i, key)
+                if s < 0:
+                    bad = True
+                else:
+                    xi = hxi[i, s] if hid[i, s] == key else 0.0
+                    f_n, f_t, xi = pair_force(nx_, ny_, delta, vx[i] - walls[k, 4], vy[i] - walls[k, 5],
+                                              r[i] * w[i], m[i], xi, mat[1, K_N], mat[1, DAMP],
+                                              mat[1, K_T], mat[1, GAMMA_T], mat[1, MU], dt)
+                    hid[i, s] = key
+                    hxi[i, s] = xi
+                    seen[i, s] = True
+                    f_x += f_n * nx_ - f_t * ny_
+                    f_y += f_n * ny_ + f_t * nx_
+                    t_z -= r[i] * f_t
+        for s in range(n_slots):                  # contacts that ended lose their spring
+            if not seen[i, s]:
+                hid[i, s] = EMPTY
+                hxi[i, s] = 0.0
+        fx[i] = f_x
+        fy[i] = f_y
+        tq[i] = t_z
+        status[i] = TOO_MANY_CONTACTS if bad else OK
 
 
-@njit(cache=True)
-def forces_serial(n, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size, ncx, ncy,
-                  walls, mat, dt, fx, fy, tq, status):
-    for i in range(n):
-        status[i] = _particle_forces(i, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0,
-                                     size, ncx, ncy, walls, mat, dt, fx, fy, tq)
-
-
-@njit(cache=True, parallel=True)
-def forces_parallel(n, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size, ncx, ncy,
-                    walls, mat, dt, fx, fy, tq, status):
-    for i in prange(n):
-        status[i] = _particle_forces(i, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0,
-                                     size, ncx, ncy, walls, mat, dt, fx, fy, tq)
+forces_serial = njit(cache=True)(_forces)
+forces_parallel = njit(cache=True, parallel=True)(_forces)
 
 
 @njit(cache=True)

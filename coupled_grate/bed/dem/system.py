@@ -15,16 +15,16 @@ from .contact import contact_time, damping_coefficient
 
 class Material:
     """Contact parameters of one kind of pair: k_n [N/m], e_n, tangential-to-normal ratio kappa
-    (Eq. 4-10 gives k_t = kappa k_n / (1 + c^2), c = -ln(e_n)/pi, for every pair), the tangential
-    dashpot as a fraction of the normal one, and the Coulomb coefficient mu."""
+    (Eq. 4-10 gives k_t = kappa k_n / (1 + c^2), c = -ln(e_n)/pi, for every pair; or k_t [N/m]
+    given), the tangential dashpot as a fraction of the normal one, and the Coulomb coefficient mu."""
 
-    def __init__(self, k_n, e_n, mu, kappa=2.0 / 7.0, gamma_t_ratio=0.0):
+    def __init__(self, k_n, e_n, mu, kappa=2.0 / 7.0, gamma_t_ratio=0.0, k_t=None):
         if not 0.0 < e_n <= 1.0:
             raise ValueError(f"restitution e_n = {e_n}: allowed 0 < e_n <= 1")
         self.k_n, self.e_n, self.mu, self.kappa, self.gamma_t_ratio = k_n, e_n, mu, kappa, gamma_t_ratio
         c = -math.log(e_n) / math.pi
         self.damp = damping_coefficient(e_n, k_n) if e_n < 1.0 else 0.0
-        self.k_t = kappa * k_n / (1.0 + c * c)
+        self.k_t = kappa * k_n / (1.0 + c * c) if k_t is None else float(k_t)
 
     def row(self):
         return [self.k_n, self.damp, self.k_t, self.gamma_t_ratio, self.mu]
