@@ -5,7 +5,7 @@ r [m], m [kg], inertia [kg m2], pid (particle ids, never reused). Contact histor
 keeps up to K slots (partner key, tangential spring xi [m]); the key is the partner's id, or
 -(wall + 1) for a wall. Each particle computes its own contacts (a full neighbour list): no two
 threads ever write the same particle, so the `prange` path gives exactly the serial result and a
-run is deterministic either way. A pair is computed twice, once from each side, with the same
+run is deterministic either way (a test holds the two paths equal). A pair is computed twice, once from each side, with the same
 floating-point operations, so the two forces are exactly opposite.
 
 Walls: line segments (x0, y0) - (x1, y1) moving at (vx, vy); the contact point is the closest point
@@ -65,13 +65,13 @@ def _wall_contact(i, k, x, y, r, walls):
     return r[i] - dist, dx / dist, dy / dist
 
 
-def _forces(n, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size, ncx, ncy,
+@njit(cache=True, inline="always")
+def _forces(lo, hi, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size, ncx, ncy,
             walls, mat, dt, fx, fy, tq, status):
-    """All contact forces and torques (one particle per iteration, written only by it). Compiled
-    twice below, serial and with `prange`; the loop body is inline so that no per-particle call
-    passes (and reference-counts) the arrays."""
+    """Contact forces and torques on particles lo..hi-1 (each written only by its own iteration).
+    The loop body is inline: a per-particle call would pass, and reference-count, every array."""
     n_slots = hid.shape[1]
-    for i in prange(n):
+    for i in range(lo, hi):
         f_x = 0.0
         f_y = 0.0
         t_z = 0.0
@@ -140,8 +140,22 @@ def _forces(n, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, si
         status[i] = TOO_MANY_CONTACTS if bad else OK
 
 
-forces_serial = njit(cache=True)(_forces)
-forces_parallel = njit(cache=True, parallel=True)(_forces)
+@njit(cache=True)
+def forces_serial(n, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size, ncx, ncy,
+                  walls, mat, dt, fx, fy, tq, status):
+    _forces(0, n, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size, ncx, ncy,
+            walls, mat, dt, fx, fy, tq, status)
+
+
+@njit(cache=True, parallel=True)
+def forces_parallel(n, x, y, vx, vy, w, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size, ncx, ncy,
+                    walls, mat, dt, fx, fy, tq, status, threads):
+    """The same, one contiguous block of particles per thread (a `prange` over the particles
+    themselves ran no faster than serial here); the results are those of `forces_serial`."""
+    blocks = max(1, min(threads, n))
+    for b in prange(blocks):
+        _forces(b * n // blocks, (b + 1) * n // blocks, x, y, vx, vy, w, r, m, pid, hid, hxi, seen,
+                head, nxt, x0, y0, size, ncx, ncy, walls, mat, dt, fx, fy, tq, status)
 
 
 @njit(cache=True)
@@ -190,9 +204,9 @@ def predict(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, half_dt, px, py, pw):
 
 @njit(cache=True)
 def run_steps(n_steps, n, x, y, vx, vy, w, r, m, inertia, pid, hid, hxi, seen, head, nxt, fx, fy, tq,
-              status, x0, y0, size, ncx, ncy, walls, mat, gx, gy, dt, parallel, pvx, pvy, pw):
-    """n_steps of velocity Verlet (the forces of the last step are in fx, fy, tq on entry and exit).
-    Returns (status, steps done)."""
+              status, x0, y0, size, ncx, ncy, walls, mat, gx, gy, dt, threads, pvx, pvy, pw):
+    """n_steps of velocity Verlet (the forces of the last step are in fx, fy, tq on entry and exit);
+    `threads` > 1 computes the forces in that many blocks in parallel. Returns (status, steps done)."""
     half = 0.5 * dt
     for step in range(n_steps):
         kick(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, half)
@@ -200,9 +214,9 @@ def run_steps(n_steps, n, x, y, vx, vy, w, r, m, inertia, pid, hid, hxi, seen, h
         move_walls(walls, dt)
         build_cells(x, y, n, x0, y0, size, ncx, ncy, head, nxt)
         predict(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, half, pvx, pvy, pw)
-        if parallel:
+        if threads > 1:
             forces_parallel(n, x, y, pvx, pvy, pw, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size,
-                            ncx, ncy, walls, mat, dt, fx, fy, tq, status)
+                            ncx, ncy, walls, mat, dt, fx, fy, tq, status, threads)
         else:
             forces_serial(n, x, y, pvx, pvy, pw, r, m, pid, hid, hxi, seen, head, nxt, x0, y0, size,
                           ncx, ncy, walls, mat, dt, fx, fy, tq, status)

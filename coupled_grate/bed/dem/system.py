@@ -84,22 +84,27 @@ class ParticleSystem:
     def _forces(self):
         engine.build_cells(self.x, self.y, self.n, self.box[0], self.box[1], self.cell, self.ncx,
                            self.ncy, self.head, self.nxt)
-        f = engine.forces_parallel if self.parallel else engine.forces_serial
-        f(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.pid, self.hid, self.hxi,
-          self.seen, self.head, self.nxt, self.box[0], self.box[1], self.cell, self.ncx, self.ncy,
-          self.walls, self.mat, 0.0, self.fx, self.fy, self.tq, self.status)
+        engine.forces_serial(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.pid,
+                             self.hid, self.hxi, self.seen, self.head, self.nxt, self.box[0], self.box[1],
+                             self.cell, self.ncx, self.ncy, self.walls, self.mat, 0.0, self.fx, self.fy,
+                             self.tq, self.status)
 
     def step(self, n_steps):
         status, done = engine.run_steps(
             n_steps, self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.inertia,
             self.pid, self.hid, self.hxi, self.seen, self.head, self.nxt, self.fx, self.fy, self.tq,
             self.status, self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.mat,
-            self.gx, self.gy, self.dt, self.parallel, self.pvx, self.pvy, self.pw_)
+            self.gx, self.gy, self.dt, self.threads(), self.pvx, self.pvy, self.pw_)
         self.steps += done
         if status == engine.TOO_MANY_CONTACTS:
             raise RuntimeError(f"a particle has more than {self.hid.shape[1]} contacts at step {self.steps}")
         if status == engine.NONFINITE:
             raise RuntimeError(f"non-finite velocity at step {self.steps}")
+
+    def threads(self):
+        """Threads for the force loop: numba's thread count in parallel mode, else 1 (serial)."""
+        import numba
+        return numba.get_num_threads() if self.parallel else 1
 
     def kinetic_energy(self):
         return float(0.5 * np.sum(self.m * (self.vx ** 2 + self.vy ** 2)) + 0.5 * np.sum(self.inertia * self.w ** 2))

@@ -127,3 +127,23 @@ def test_a_spinning_sphere_reaches_the_rolling_velocity():
     s.step(40000)
     assert s.vx[0] == pytest.approx((5 * v0 - 2 * r * w0) / 7, rel=0.01)
     assert s.vx[0] == pytest.approx(-s.w[0] * r, rel=0.01)   # rolling: no slip at the contact
+
+
+def test_parallel_forces_equal_the_serial_ones_bit_for_bit():
+    """Each particle sums its own contacts in the same order whatever the thread: identical runs."""
+    import numba
+    rng = np.random.default_rng(5)
+    mat = Material(1000.0, 0.5, 0.5, gamma_t_ratio=0.5)
+    x = rng.uniform(0.01, 0.29, 400)
+    y = rng.uniform(0.01, 0.5, 400)
+    walls = [(0.0, 0.0, 0.3, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.6, 0.0, 0.0), (0.3, 0.0, 0.3, 0.6, 0.0, 0.0)]
+    runs = []
+    for parallel in (False, True):
+        s = ParticleSystem(x, y, 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.3, 0.6), walls=walls,
+                           parallel=parallel, slots=12)
+        if parallel:
+            numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        s.step(3000)
+        runs.append((s.x.copy(), s.y.copy(), s.vx.copy(), s.w.copy(), s.hxi.copy()))
+    for a, b in zip(*runs):
+        assert np.array_equal(a, b)
