@@ -38,7 +38,11 @@ class ParticleSystem:
     """Particles in a box [x0, x1] x [y0, y1] with segment walls; `step(n)` advances n steps of dt."""
 
     def __init__(self, x, y, r, rho, *, pp: Material, pw: Material, box, walls=(), gravity=(0.0, -9.81),
-                 dt=None, safety=0.02, slots=8, parallel=False, shape="sphere", thickness=None):
+                 dt=None, safety=0.02, slots=16, skin=None, parallel=False, shape="sphere", thickness=None):
+        """x, y [m]: centres; r [m]: radii; rho [kg/m3]; pp, pw: particle-particle and particle-wall
+        materials; box (x0, y0, x1, y1) [m]; walls: rows (x0, y0, x1, y1, vx, vy); dt [s] (default
+        `safety` times the shortest contact time); slots: neighbour-list entries per particle;
+        skin [m] of the lists (default 0.2 of the smallest diameter)."""
         n = len(x)
         self.n = n
         self.x, self.y = np.array(x, float), np.array(y, float)
@@ -53,19 +57,23 @@ class ParticleSystem:
             raise ValueError(f"shape = {shape!r}: allowed 'sphere', 'disc'")
         self.vx, self.vy, self.w = np.zeros(n), np.zeros(n), np.zeros(n)
         self.pid = np.arange(n, dtype=np.int64)
-        self.hid = np.full((n, slots), engine.EMPTY, np.int64)
-        self.hxi = np.zeros((n, slots))
-        self.seen = np.zeros((n, slots), np.bool_)
+        self.nidx = np.zeros((n, slots), np.int64)
+        self.nkey = np.full((n, slots), engine.EMPTY, np.int64)
+        self.nxi = np.zeros((n, slots))
+        self.nn = np.zeros(n, np.int64)
+        self.tmp_idx, self.tmp_key, self.tmp_xi = np.zeros(slots, np.int64), np.zeros(slots, np.int64), np.zeros(slots)
+        self.x_ref, self.y_ref = np.zeros(n), np.zeros(n)
         self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
         self.pvx, self.pvy, self.pw_ = np.zeros(n), np.zeros(n), np.zeros(n)   # predicted velocities
-        self.status = np.zeros(n, np.int64)
         self.nxt = np.zeros(n, np.int64)
         self.mat = np.array([pp.row(), pw.row()])
         self.pp, self.pw = pp, pw
         self.walls = np.array(walls, float).reshape(-1, 6)
+        self.walls_ref = self.walls.copy()
         self.gx, self.gy = gravity
         self.box = box
-        self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*box, float(self.r.max()))
+        self.skin = 0.4 * float(self.r.min()) if skin is None else float(skin)
+        self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*box, float(self.r.max()), self.skin)
         self.t_n = self.smallest_contact_time()
         self.dt = safety * self.t_n if dt is None else float(dt)
         if self.dt > 0.2 * self.t_n:
@@ -73,6 +81,7 @@ class ParticleSystem:
                              f"allowed dt <= t_n / 5 = {0.2 * self.t_n:.3g} s (Eq. 4-13)")
         self.parallel = parallel
         self.steps = 0
+        self.builds = 0
         self._forces()
 
     def smallest_contact_time(self):
@@ -82,24 +91,30 @@ class ParticleSystem:
         return min(pair, self.pw.contact_time(m[0]))
 
     def _forces(self):
-        engine.build_cells(self.x, self.y, self.n, self.box[0], self.box[1], self.cell, self.ncx,
-                           self.ncy, self.head, self.nxt)
-        engine.forces_serial(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.pid,
-                             self.hid, self.hxi, self.seen, self.head, self.nxt, self.box[0], self.box[1],
-                             self.cell, self.ncx, self.ncy, self.walls, self.mat, 0.0, self.fx, self.fy,
-                             self.tq, self.status)
+        self._check(engine.rebuild(self.n, self.x, self.y, self.r, self.pid, self.head, self.nxt,
+                                   self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls,
+                                   self.skin, self.nidx, self.nkey, self.nxi, self.nn, self.tmp_idx,
+                                   self.tmp_key, self.tmp_xi, self.x_ref, self.y_ref, self.walls_ref))
+        engine.forces_serial(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.nidx,
+                             self.nxi, self.nn, self.walls, self.mat, 0.0, self.fx, self.fy, self.tq)
 
-    def step(self, n_steps):
-        status, done = engine.run_steps(
-            n_steps, self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.inertia,
-            self.pid, self.hid, self.hxi, self.seen, self.head, self.nxt, self.fx, self.fy, self.tq,
-            self.status, self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.mat,
-            self.gx, self.gy, self.dt, self.threads(), self.pvx, self.pvy, self.pw_)
-        self.steps += done
-        if status == engine.TOO_MANY_CONTACTS:
-            raise RuntimeError(f"a particle has more than {self.hid.shape[1]} contacts at step {self.steps}")
+    def _check(self, status):
+        if status == engine.TOO_MANY_NEIGHBOURS:
+            raise RuntimeError(f"a particle has more than {self.nidx.shape[1]} neighbours within "
+                               f"reach + skin at step {self.steps}: raise `slots`")
         if status == engine.NONFINITE:
             raise RuntimeError(f"non-finite velocity at step {self.steps}")
+
+    def step(self, n_steps):
+        status, done, builds = engine.run_steps(
+            n_steps, self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.inertia,
+            self.pid, self.head, self.nxt, self.nidx, self.nkey, self.nxi, self.nn, self.tmp_idx,
+            self.tmp_key, self.tmp_xi, self.x_ref, self.y_ref, self.walls_ref, self.fx, self.fy, self.tq,
+            self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.skin, self.mat,
+            self.gx, self.gy, self.dt, self.threads(), self.pvx, self.pvy, self.pw_)
+        self.steps += done
+        self.builds += builds
+        self._check(status)
 
     def threads(self):
         """Threads for the force loop: numba's thread count in parallel mode, else 1 (serial)."""
@@ -123,6 +138,7 @@ class ParticleSystem:
             u = np.clip(((self.x - ax) * ex + (self.y - ay) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
             d = np.hypot(self.x - ax - u * ex, self.y - ay - u * ey)
             e += 0.5 * self.pw.k_n * np.sum(np.clip(self.r - d, 0.0, None) ** 2)
-        pair = self.hid >= 0
-        e += 0.25 * self.pp.k_t * np.sum(self.hxi[pair] ** 2) + 0.5 * self.pw.k_t * np.sum(self.hxi[~pair & (self.hid != engine.EMPTY)] ** 2)
+        pair = self.nkey >= 0
+        wall = (self.nkey < 0) & (self.nkey != engine.EMPTY)
+        e += 0.25 * self.pp.k_t * np.sum(self.nxi[pair] ** 2) + 0.5 * self.pw.k_t * np.sum(self.nxi[wall] ** 2)
         return float(e)

@@ -64,7 +64,7 @@ def test_oblique_collisions_conserve_momentum_to_round_off():
     L1 = np.sum(s.m * (s.x * s.vy - s.y * s.vx) + s.inertia * s.w)
     assert np.allclose(p1, p0, rtol=0, atol=1e-15 * np.abs(s.m * 0.3).sum())
     assert L1 == pytest.approx(L0, rel=1e-12, abs=1e-18)
-    assert np.any(s.hid == -(2 ** 62))            # the contact ended and its history was cleared
+    assert not s.nxi.any()                        # the contact ended and its spring was reset
 
 
 def test_elastic_frictionless_gas_conserves_energy():
@@ -140,10 +140,10 @@ def test_parallel_forces_equal_the_serial_ones_bit_for_bit():
     runs = []
     for parallel in (False, True):
         s = ParticleSystem(x, y, 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.3, 0.6), walls=walls,
-                           parallel=parallel, slots=12)
+                           parallel=parallel, slots=16)
         if parallel:
             numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
         s.step(3000)
-        runs.append((s.x.copy(), s.y.copy(), s.vx.copy(), s.w.copy(), s.hxi.copy()))
+        runs.append((s.x.copy(), s.y.copy(), s.vx.copy(), s.w.copy(), s.nxi.copy()))
     for a, b in zip(*runs):
         assert np.array_equal(a, b)
