@@ -15,23 +15,9 @@ from numba import njit
 
 
 @njit(cache=True)
-def damping_for_restitution(e_n, k_n, m_eff):
-    """gamma^n [kg/s] giving restitution e_n for stiffness k_n [N/m] and effective mass m_eff [kg]:
-    Eq. 4-12 solved for gamma, gamma = 2 m_eff sqrt(k_n / m_eff) c / sqrt(1 + c^2), c = -ln(e_n) / pi."""
-    c = -math.log(e_n) / math.pi
-    return 2.0 * m_eff * math.sqrt(k_n / m_eff) * c / math.sqrt(1.0 + c * c)
-
-
-@njit(cache=True)
 def contact_time(k_n, gamma_n, m_eff):
     """t_n [s] of Eq. 4-13: pi / sqrt(k_n / m_eff - (gamma_n / (2 m_eff))^2)."""
     return math.pi / math.sqrt(k_n / m_eff - (gamma_n / (2.0 * m_eff)) ** 2)
-
-
-@njit(cache=True)
-def restitution(k_n, gamma_n, m_eff):
-    """e_n of Eq. 4-12 for a pair: exp(-gamma / (2 m) t_n)."""
-    return math.exp(-gamma_n / (2.0 * m_eff) * contact_time(k_n, gamma_n, m_eff))
 
 
 @njit(cache=True)

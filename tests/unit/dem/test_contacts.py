@@ -147,3 +147,19 @@ def test_parallel_forces_equal_the_serial_ones_bit_for_bit():
         runs.append((s.x.copy(), s.y.copy(), s.vx.copy(), s.w.copy(), s.nxi.copy()))
     for a, b in zip(*runs):
         assert np.array_equal(a, b)
+
+
+def test_eq_4_10_gives_one_tangential_stiffness_for_every_pair():
+    """k_t = kappa m_eff pi^2 / t_n^2 (Eq. 4-10) equals kappa k_n / (1 + c^2), c = -ln(e_n) / pi,
+    whatever the pair's mass: the form Material uses."""
+    from coupled_grate.bed.dem.contact import tangential_stiffness
+    mat = Material(1000.0, 0.3, 0.5, kappa=0.87)
+    for m_eff in (1e-5, 3e-4, 0.2):
+        assert tangential_stiffness(0.87, 1000.0, mat.contact_time(m_eff), m_eff) == pytest.approx(mat.k_t, rel=1e-12)
+
+
+def test_eq_4_11_reproduces_table_4_3_ratio():
+    """The dissertation's ratio 0.87 (Table 4-3) is Eq. 4-11 with a Poisson ratio of 0.23 for both
+    materials (its Table 4-2's E and G would imply nu = 0.67, impossible for an isotropic solid)."""
+    from coupled_grate.bed.dem.contact import stiffness_ratio
+    assert stiffness_ratio(0.23, 3e6, 0.23, 3e6) == pytest.approx(0.87, abs=0.002)
