@@ -72,9 +72,14 @@ class ParticleSystem:
         self.walls_ref = self.walls.copy()
         self.gx, self.gy = gravity
         self.box = box
-        self.skin = 0.4 * float(self.r.min()) if skin is None else float(skin)
-        self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*box, float(self.r.max()), self.skin)
+        r_min, r_max = (float(self.r.min()), float(self.r.max())) if n else (0.0, 0.0)
+        self.skin = 0.4 * r_min if skin is None else float(skin)
+        if n == 0:                                 # one cell: nothing to find in it
+            r_max = 0.5 * max(box[2] - box[0], box[3] - box[1])
+        self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*box, r_max, self.skin)
         self.t_n = self.smallest_contact_time()
+        if dt is None and not math.isfinite(self.t_n):
+            raise ValueError("no particles: the time step cannot follow from a contact time; give dt")
         self.dt = safety * self.t_n if dt is None else float(dt)
         if self.dt > 0.2 * self.t_n:
             raise ValueError(f"dt = {self.dt:.3g} s exceeds the stability limit of the contacts: "
@@ -86,8 +91,10 @@ class ParticleSystem:
 
     def smallest_contact_time(self):
         """The shortest t_n (Eq. 4-13) of any pair: the two lightest particles, or the lightest on a wall."""
+        if self.n == 0:
+            return math.inf
         m = np.sort(self.m)
-        pair = self.pp.contact_time(m[0] * m[1] / (m[0] + m[1])) if self.n > 1 else np.inf
+        pair = self.pp.contact_time(m[0] * m[1] / (m[0] + m[1])) if self.n > 1 else math.inf
         return min(pair, self.pw.contact_time(m[0]))
 
     def _forces(self):
@@ -120,6 +127,10 @@ class ParticleSystem:
         """Threads for the force loop: numba's thread count in parallel mode, else 1 (serial)."""
         import numba
         return numba.get_num_threads() if self.parallel else 1
+
+    def total_energy(self):
+        """Kinetic + gravitational (relative to y = 0, for gravity along -y) + elastic energy [J]."""
+        return self.kinetic_energy() - float(np.sum(self.m * (self.gx * self.x + self.gy * self.y))) + self.elastic_energy()
 
     def kinetic_energy(self):
         return float(0.5 * np.sum(self.m * (self.vx ** 2 + self.vy ** 2)) + 0.5 * np.sum(self.inertia * self.w ** 2))

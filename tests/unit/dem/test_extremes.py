@@ -1,0 +1,82 @@
+"""DEM extreme cases: each stays stable (finite, bounded energy) or stops with a clear message."""
+import math
+
+import numpy as np
+import pytest
+
+from coupled_grate.bed.dem.system import Material, ParticleSystem
+
+WALLS = [(0.0, 0.0, 0.2, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.4, 0.0, 0.0), (0.2, 0.0, 0.2, 0.4, 0.0, 0.0)]
+
+
+def column(n=100, r=0.004, **kw):
+    g = np.arange(10) * 0.0085 + 0.006
+    x, y = np.meshgrid(g * 2.2, g + 0.01)
+    return x.ravel()[:n] * 0.9 + 0.005, y.ravel()[:n], r
+
+
+def settle(mat, steps=20000, **kw):
+    """A column of 100 spheres dropped into a bin: finite, inside the bin, and never more energy
+    (kinetic + gravitational + elastic) than at the start: contacts only dissipate."""
+    x, y, r = column()
+    s = ParticleSystem(x, y, r, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.2, 0.4), walls=WALLS, **kw)
+    e0 = s.total_energy()
+    for _ in range(10):
+        s.step(steps // 10)
+        assert np.isfinite(s.x).all() and np.isfinite(s.vx).all()
+        assert s.total_energy() <= e0 * (1 + 1e-9)
+    assert (s.x > 0).all() and (s.x < 0.2).all() and (s.y > 0).all()
+    return s
+
+
+@pytest.mark.parametrize("mu", [0.0, 2.0])
+def test_zero_and_very_high_friction_settle(mu):
+    s = settle(Material(1000.0, 0.3, mu))
+    assert s.y.max() < 0.12 and s.kinetic_energy() < 1e-3
+
+
+def test_stiff_contacts_with_a_step_that_fits():
+    """k_n = 1e6 N/m: t_n is 30 times shorter and the default dt follows it."""
+    s = settle(Material(1e6, 0.3, 0.5), steps=60000)
+    assert s.dt < 2e-6
+
+
+def test_a_step_above_the_stability_limit_is_refused():
+    x, y, r = column()
+    with pytest.raises(ValueError, match="stability limit"):
+        ParticleSystem(x, y, r, 700.0, pp=Material(1e6, 0.3, 0.5), pw=Material(1e6, 0.3, 0.5),
+                       box=(0.0, 0.0, 0.2, 0.4), walls=WALLS, dt=1e-4)
+
+
+def test_overlapping_start_pushes_apart_without_blowing_up():
+    """Ten spheres placed at 80 % of contact distance: the springs release their energy,
+    1/2 k delta^2 each, and the dashpots take most of it; nothing leaves the box faster than the
+    release allows."""
+    mat = Material(1000.0, 0.3, 0.5)
+    x = 0.05 + np.arange(10) * 0.0064
+    s = ParticleSystem(x, np.full(10, 0.01), 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.2, 0.4),
+                       walls=WALLS)
+    e0 = s.elastic_energy()
+    s.step(5000)
+    assert np.isfinite(s.vx).all() and s.kinetic_energy() < e0
+
+
+def test_empty_domain_runs_with_a_given_step_and_refuses_to_guess_one():
+    mat = Material(1000.0, 0.3, 0.5)
+    s = ParticleSystem([], [], 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.2, 0.4), walls=WALLS, dt=1e-5)
+    s.step(100)
+    assert s.steps == 100 and s.kinetic_energy() == 0.0
+    with pytest.raises(ValueError, match="no particles"):
+        ParticleSystem([], [], 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.2, 0.4), walls=WALLS)
+
+
+def test_too_many_neighbours_stops_with_a_clear_message():
+    """A 0.3 m sphere among 1 mm ones needs far more list entries than the default."""
+    mat = Material(1000.0, 0.3, 0.5)
+    g = np.arange(40) * 0.0021
+    x, y = np.meshgrid(g + 0.01, g + 0.3005)
+    xs = np.append(x.ravel(), 0.05)
+    ys = np.append(y.ravel(), 0.0)
+    rs = np.append(np.full(x.size, 0.001), 0.3)
+    with pytest.raises(RuntimeError, match="raise `slots`"):
+        ParticleSystem(xs, ys, rs, 700.0, pp=mat, pw=mat, box=(-0.5, -0.5, 0.5, 0.8), walls=[])
