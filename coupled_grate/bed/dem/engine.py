@@ -12,8 +12,9 @@ over by its key. Each particle computes its own contacts (a full list): no two t
 the same particle, so the threaded path gives exactly the serial result (tested). A pair is
 computed twice, once from each side, with the same operations: the two forces are exactly opposite.
 
-Walls: line segments (x0, y0) - (x1, y1) moving at (vx, vy); the contact point is the closest point
-of the segment, so its ends are handled like any other point.
+Walls (walls.py): segments and circles moved by their laws; the contact point is the closest point
+of the wall, so a segment's ends are handled like any other point, and the wall's velocity there
+(translation and rotation) enters the contact, so a moving wall drags particles by friction.
 """
 import math
 
@@ -21,6 +22,7 @@ import numpy as np
 from numba import njit, prange
 
 from .contact import pair_force
+from .walls import AX, AY, BX, BY, place_walls, wall_gap, wall_velocity
 
 EMPTY = -(2 ** 62)                 # an unused list entry
 OK, TOO_MANY_NEIGHBOURS, NONFINITE = 0, 1, 2
@@ -39,21 +41,6 @@ def build_cells(x, y, n, x0, y0, size, ncx, ncy, head, nxt):
         c = cy * ncx + cx
         nxt[i] = head[c]
         head[c] = i
-
-
-@njit(cache=True, inline="always")
-def _wall_gap(i, k, x, y, r, walls):
-    """(overlap, n_x, n_y) of particle i with wall segment k at its closest point (overlap < 0:
-    the gap); n points from the wall to the particle."""
-    ax, ay = walls[k, 0], walls[k, 1]
-    ex, ey = walls[k, 2] - ax, walls[k, 3] - ay
-    u = min(max(((x[i] - ax) * ex + (y[i] - ay) * ey) / (ex * ex + ey * ey), 0.0), 1.0)
-    dx = x[i] - (ax + u * ex)
-    dy = y[i] - (ay + u * ey)
-    dist = math.sqrt(dx * dx + dy * dy)
-    if dist <= 0.0:
-        return r[i], 0.0, 0.0
-    return r[i] - dist, dx / dist, dy / dist
 
 
 @njit(cache=True)
@@ -81,7 +68,7 @@ def build_neighbours(n, x, y, r, pid, head, nxt, x0, y0, size, ncx, ncy, walls, 
                         c += 1
                     j = nxt[j]
         for k in range(walls.shape[0]):
-            if _wall_gap(i, k, x, y, r, walls)[0] > -skin:
+            if wall_gap(i, k, x, y, r, walls)[0] > -skin:
                 if c == slots:
                     return TOO_MANY_NEIGHBOURS
                 tmp_idx[c] = -(k + 1)
@@ -132,12 +119,13 @@ def _forces(lo, hi, x, y, vx, vy, w, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy
                                                  mat[0, GAMMA_T], mat[0, MU], dt)
             else:
                 k = -j - 1
-                delta, nx_, ny_ = _wall_gap(i, k, x, y, r, walls)
+                delta, nx_, ny_, cx, cy = wall_gap(i, k, x, y, r, walls)
                 if delta <= 0.0 or (nx_ == 0.0 and ny_ == 0.0):
                     nxi[i, a] = 0.0
                     continue
                 arm_i = r[i]
-                f_n, f_t, nxi[i, a] = pair_force(nx_, ny_, delta, vx[i] - walls[k, 4], vy[i] - walls[k, 5],
+                wvx, wvy = wall_velocity(k, cx, cy, walls)
+                f_n, f_t, nxi[i, a] = pair_force(nx_, ny_, delta, vx[i] - wvx, vy[i] - wvy,
                                                  r[i] * w[i], m[i], nxi[i, a], mat[1, K_N], mat[1, DAMP],
                                                  mat[1, K_T], mat[1, GAMMA_T], mat[1, MU], dt)
             f_x += f_n * nx_ - f_t * ny_
@@ -171,7 +159,8 @@ def needs_rebuild(n, x, y, x_ref, y_ref, walls, walls_ref, skin):
         if (x[i] - x_ref[i]) ** 2 + (y[i] - y_ref[i]) ** 2 > lim:
             return True
     for k in range(walls.shape[0]):
-        if (walls[k, 0] - walls_ref[k, 0]) ** 2 + (walls[k, 1] - walls_ref[k, 1]) ** 2 > lim:
+        if ((walls[k, AX] - walls_ref[k, AX]) ** 2 + (walls[k, AY] - walls_ref[k, AY]) ** 2 > lim
+                or (walls[k, BX] - walls_ref[k, BX]) ** 2 + (walls[k, BY] - walls_ref[k, BY]) ** 2 > lim):
             return True
     return False
 
@@ -190,15 +179,6 @@ def drift(n, x, y, vx, vy, dt):
     for i in range(n):
         x[i] += vx[i] * dt
         y[i] += vy[i] * dt
-
-
-@njit(cache=True)
-def move_walls(walls, dt):
-    for k in range(walls.shape[0]):
-        walls[k, 0] += walls[k, 4] * dt
-        walls[k, 1] += walls[k, 5] * dt
-        walls[k, 2] += walls[k, 4] * dt
-        walls[k, 3] += walls[k, 5] * dt
 
 
 def make_cells(x0, y0, x1, y1, r_max, skin):
@@ -233,10 +213,11 @@ def rebuild(n, x, y, r, pid, head, nxt, x0, y0, size, ncx, ncy, walls, skin, nid
 
 
 @njit(cache=True)
-def run_steps(n_steps, n, x, y, vx, vy, w, r, m, inertia, pid, head, nxt, nidx, nkey, nxi, nn,
+def run_steps(n_steps, step0, n, x, y, vx, vy, w, r, m, inertia, pid, head, nxt, nidx, nkey, nxi, nn,
               tmp_idx, tmp_key, tmp_xi, x_ref, y_ref, walls_ref, fx, fy, tq, x0, y0, size, ncx, ncy,
-              walls, skin, mat, gx, gy, dt, threads, pvx, pvy, pw):
-    """n_steps of velocity Verlet (the forces of the last step are in fx, fy, tq on entry and exit);
+              walls, wall_base, wall_law, wall_par, skin, mat, gx, gy, dt, threads, pvx, pvy, pw):
+    """n_steps of velocity Verlet from step index step0 (the forces of the last step are in fx, fy,
+    tq on entry and exit; the walls are placed by their laws at each step's end time);
     `threads` > 1 computes the forces in that many blocks in parallel. Returns (status, steps done,
     list rebuilds)."""
     half = 0.5 * dt
@@ -244,7 +225,7 @@ def run_steps(n_steps, n, x, y, vx, vy, w, r, m, inertia, pid, head, nxt, nidx, 
     for step in range(n_steps):
         kick(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, half)
         drift(n, x, y, vx, vy, dt)
-        move_walls(walls, dt)
+        place_walls((step0 + step + 1) * dt, wall_base, wall_law, wall_par, walls)
         if needs_rebuild(n, x, y, x_ref, y_ref, walls, walls_ref, skin):
             builds += 1
             if rebuild(n, x, y, r, pid, head, nxt, x0, y0, size, ncx, ncy, walls, skin, nidx, nkey, nxi,

@@ -11,6 +11,7 @@ import numpy as np
 
 from . import engine
 from .contact import contact_time, damping_coefficient
+from .walls import N_COLUMNS, Wall, place_walls, wall_arrays
 
 
 class Material:
@@ -40,7 +41,8 @@ class ParticleSystem:
     def __init__(self, x, y, r, rho, *, pp: Material, pw: Material, box, walls=(), gravity=(0.0, -9.81),
                  dt=None, safety=0.02, slots=16, skin=None, parallel=False, shape="sphere", thickness=None):
         """x, y [m]: centres; r [m]: radii; rho [kg/m3]; pp, pw: particle-particle and particle-wall
-        materials; box (x0, y0, x1, y1) [m]; walls: rows (x0, y0, x1, y1, vx, vy); dt [s] (default
+        materials; box (x0, y0, x1, y1) [m]; walls: `Wall`s, or rows (x0, y0, x1, y1, vx, vy) of
+        translating segments; dt [s] (default
         `safety` times the shortest contact time); slots: neighbour-list entries per particle;
         skin [m] of the lists (default 0.2 of the smallest diameter)."""
         n = len(x)
@@ -68,7 +70,11 @@ class ParticleSystem:
         self.nxt = np.zeros(n, np.int64)
         self.mat = np.array([pp.row(), pw.row()])
         self.pp, self.pw = pp, pw
-        self.walls = np.array(walls, float).reshape(-1, 6)
+        walls = [w if isinstance(w, Wall) else Wall.segment(tuple(w[:2]), tuple(w[2:4]), "translate",
+                                                             vx=w[4], vy=w[5]) for w in walls]
+        self.wall_base, self.wall_law, self.wall_par = wall_arrays(walls)
+        self.walls = np.zeros((len(walls), N_COLUMNS))
+        place_walls(0.0, self.wall_base, self.wall_law, self.wall_par, self.walls)
         self.walls_ref = self.walls.copy()
         self.gx, self.gy = gravity
         self.box = box
@@ -114,10 +120,11 @@ class ParticleSystem:
 
     def step(self, n_steps):
         status, done, builds = engine.run_steps(
-            n_steps, self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.inertia,
+            n_steps, self.steps, self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.inertia,
             self.pid, self.head, self.nxt, self.nidx, self.nkey, self.nxi, self.nn, self.tmp_idx,
             self.tmp_key, self.tmp_xi, self.x_ref, self.y_ref, self.walls_ref, self.fx, self.fy, self.tq,
-            self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.skin, self.mat,
+            self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.wall_base,
+            self.wall_law, self.wall_par, self.skin, self.mat,
             self.gx, self.gy, self.dt, self.threads(), self.pvx, self.pvy, self.pw_)
         self.steps += done
         self.builds += builds
@@ -144,11 +151,14 @@ class ParticleSystem:
         delta = (self.r[:, None] + self.r[None, :]) - np.hypot(dx, dy)
         np.fill_diagonal(delta, 0.0)
         e = 0.25 * self.pp.k_n * np.sum(np.clip(delta, 0.0, None) ** 2)
-        for ax, ay, bx, by, _, _ in self.walls:
-            ex, ey = bx - ax, by - ay
-            u = np.clip(((self.x - ax) * ex + (self.y - ay) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
-            d = np.hypot(self.x - ax - u * ex, self.y - ay - u * ey)
-            e += 0.5 * self.pw.k_n * np.sum(np.clip(self.r - d, 0.0, None) ** 2)
+        for kind, ax, ay, bx, by, *_ in self.walls:
+            if kind == 0:
+                ex, ey = bx - ax, by - ay
+                u = np.clip(((self.x - ax) * ex + (self.y - ay) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
+                gap = self.r - np.hypot(self.x - ax - u * ex, self.y - ay - u * ey)
+            else:
+                gap = self.r + bx - np.hypot(self.x - ax, self.y - ay)
+            e += 0.5 * self.pw.k_n * np.sum(np.clip(gap, 0.0, None) ** 2)
         pair = self.nkey >= 0
         wall = (self.nkey < 0) & (self.nkey != engine.EMPTY)
         e += 0.25 * self.pp.k_t * np.sum(self.nxi[pair] ** 2) + 0.5 * self.pw.k_t * np.sum(self.nxi[wall] ** 2)

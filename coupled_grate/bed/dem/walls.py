@@ -1,0 +1,155 @@
+"""DEM walls: segments and circles (rolls) with prescribed motion laws chosen by name.
+
+A wall's geometry at t = 0 (its base) and its law give, at any t, its position and velocity:
+
+- `fixed`;
+- `translate`: at a constant velocity (vx, vy) [m/s];
+- `oscillate`: displacement a sin(2 pi f t + phase) along (ax, ay) [m], f [1/s];
+- `stroke`: along the unit direction (ux, uy), forward over `length` [m] at `v_forward`, a dwell,
+  back at `v_return`, a dwell [m/s, s] (reciprocating grate bars);
+- `rotate`: about the pivot (px, py) [m] at omega [rad/s] (rolls of a roller grate, about their axis).
+
+The compiled state (`place_walls`) is one row per wall: kind (0 segment, 1 circle), the two end
+points (a circle: centre, radius), the velocity of translation, omega and the pivot, so that the
+velocity at any point c of the wall is (vx, vy) + omega z x (c - pivot).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+SEGMENT, CIRCLE = 0, 1
+FIXED, TRANSLATE, OSCILLATE, STROKE, ROTATE = 0, 1, 2, 3, 4
+LAWS = {"fixed": FIXED, "translate": TRANSLATE, "oscillate": OSCILLATE, "stroke": STROKE, "rotate": ROTATE}
+# state columns
+KIND, AX, AY, BX, BY, VX, VY, OMEGA, PX, PY = range(10)
+N_COLUMNS = 10
+
+
+class Wall:
+    """One wall: a segment (a -> b) or a circle (centre, radius), and its motion law."""
+
+    def __init__(self, kind, geometry, law="fixed", **params):
+        if law not in LAWS:
+            raise ValueError(f"wall motion law {law!r}: allowed {', '.join(LAWS)}")
+        self.kind, self.geometry, self.law, self.params = kind, tuple(geometry), law, params
+        self.par = self._parameters()
+
+    @classmethod
+    def segment(cls, a, b, law="fixed", **params):
+        if a == b:
+            raise ValueError(f"wall segment {a} -> {b} has no length")
+        return cls(SEGMENT, (*a, *b), law, **params)
+
+    @classmethod
+    def circle(cls, centre, radius, law="fixed", **params):
+        if radius <= 0:
+            raise ValueError(f"circle wall radius {radius}: must be > 0")
+        return cls(CIRCLE, (*centre, radius, 0.0), law, **params)
+
+    def _parameters(self):
+        p = self.params
+        try:
+            if self.law == "translate":
+                return [p["vx"], p["vy"], 0, 0, 0, 0]
+            if self.law == "oscillate":
+                return [p["ax"], p["ay"], p["frequency"], p.get("phase", 0.0), 0, 0]
+            if self.law == "stroke":
+                ux, uy = p["direction"]
+                norm = math.hypot(ux, uy)
+                return [ux / norm, uy / norm, p["length"], p["v_forward"], p["v_return"], p.get("dwell", 0.0)]
+            if self.law == "rotate":
+                return [p["px"], p["py"], p["omega"], 0, 0, 0]
+        except KeyError as e:
+            raise ValueError(f"wall law {self.law!r} needs parameter {e.args[0]!r}") from None
+        return [0.0] * 6
+
+
+def wall_arrays(walls):
+    """(base (nw, 5), law (nw,), par (nw, 6)) of a list of Wall."""
+    base = np.array([[w.kind, *w.geometry] for w in walls], float).reshape(-1, 5)
+    law = np.array([LAWS[w.law] for w in walls], np.int64)
+    par = np.array([w.par for w in walls], float).reshape(-1, 6)
+    return base, law, par
+
+
+@njit(cache=True)
+def _stroke(t, length, v_fwd, v_back, dwell):
+    """Displacement [m] and speed [m/s] along the stroke at t (forward, dwell, return, dwell)."""
+    t1 = length / v_fwd
+    t2 = length / v_back
+    period = t1 + t2 + 2.0 * dwell
+    s = t - math.floor(t / period) * period
+    if s < t1:
+        return v_fwd * s, v_fwd
+    if s < t1 + dwell:
+        return length, 0.0
+    if s < t1 + dwell + t2:
+        return length - v_back * (s - t1 - dwell), -v_back
+    return 0.0, 0.0
+
+
+@njit(cache=True)
+def place_walls(t, base, law, par, state):
+    """Every wall's position and velocity at time t [s] into `state` (rows of N_COLUMNS)."""
+    for k in range(base.shape[0]):
+        ax, ay, bx, by = base[k, 1], base[k, 2], base[k, 3], base[k, 4]
+        dx = dy = vx = vy = omega = px = py = 0.0
+        lw = law[k]
+        if lw == TRANSLATE:
+            vx, vy = par[k, 0], par[k, 1]
+            dx, dy = vx * t, vy * t
+        elif lw == OSCILLATE:
+            w = 2.0 * math.pi * par[k, 2]
+            sn, cs = math.sin(w * t + par[k, 3]), math.cos(w * t + par[k, 3])
+            dx, dy = par[k, 0] * sn, par[k, 1] * sn
+            vx, vy = par[k, 0] * w * cs, par[k, 1] * w * cs
+        elif lw == STROKE:
+            s, v = _stroke(t, par[k, 2], par[k, 3], par[k, 4], par[k, 5])
+            dx, dy, vx, vy = par[k, 0] * s, par[k, 1] * s, par[k, 0] * v, par[k, 1] * v
+        elif lw == ROTATE:
+            px, py, omega = par[k, 0], par[k, 1], par[k, 2]
+            c, sn = math.cos(omega * t), math.sin(omega * t)
+            if base[k, 0] == SEGMENT:
+                bx, by = px + c * (bx - px) - sn * (by - py), py + sn * (bx - px) + c * (by - py)
+            ax, ay = px + c * (ax - px) - sn * (ay - py), py + sn * (ax - px) + c * (ay - py)
+        state[k, KIND] = base[k, 0]
+        state[k, AX], state[k, AY] = ax + dx, ay + dy
+        if base[k, 0] == SEGMENT:
+            state[k, BX], state[k, BY] = bx + dx, by + dy
+        else:
+            state[k, BX], state[k, BY] = bx, 0.0          # radius
+        state[k, VX], state[k, VY], state[k, OMEGA] = vx, vy, omega
+        state[k, PX], state[k, PY] = px + dx, py + dy
+
+
+@njit(cache=True, inline="always")
+def wall_gap(i, k, x, y, r, walls):
+    """(overlap, n_x, n_y, contact x, contact y) of particle i with wall k (overlap < 0: a gap);
+    n points from the wall to the particle; the contact point is on the wall's surface."""
+    if walls[k, KIND] == SEGMENT:
+        ax, ay = walls[k, AX], walls[k, AY]
+        ex, ey = walls[k, BX] - ax, walls[k, BY] - ay
+        u = min(max(((x[i] - ax) * ex + (y[i] - ay) * ey) / (ex * ex + ey * ey), 0.0), 1.0)
+        cx, cy = ax + u * ex, ay + u * ey
+        dx, dy = x[i] - cx, y[i] - cy
+        dist = math.sqrt(dx * dx + dy * dy)
+        if dist <= 0.0:
+            return r[i], 0.0, 0.0, cx, cy
+        return r[i] - dist, dx / dist, dy / dist, cx, cy
+    dx, dy = x[i] - walls[k, AX], y[i] - walls[k, AY]
+    dist = math.sqrt(dx * dx + dy * dy)
+    radius = walls[k, BX]
+    if dist <= 0.0:
+        return r[i] + radius, 0.0, 0.0, walls[k, AX], walls[k, AY]
+    nx, ny = dx / dist, dy / dist
+    return r[i] + radius - dist, nx, ny, walls[k, AX] + radius * nx, walls[k, AY] + radius * ny
+
+
+@njit(cache=True, inline="always")
+def wall_velocity(k, cx, cy, walls):
+    """Velocity [m/s] of wall k at the point (cx, cy): translation plus omega z x (c - pivot)."""
+    om = walls[k, OMEGA]
+    return walls[k, VX] - om * (cy - walls[k, PY]), walls[k, VY] + om * (cx - walls[k, PX])
