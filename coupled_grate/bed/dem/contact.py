@@ -28,18 +28,17 @@ def damping_coefficient(e_n, k_n):
     return 2.0 * math.sqrt(k_n) * c / math.sqrt(1.0 + c * c)
 
 
-@njit(cache=True)
-def pair_force(nx, ny, delta, dvx, dvy, spin, m_eff, xi, k_n, damp, k_t, gamma_t_ratio, mu, dt):
+@njit(cache=True, inline="always")
+def pair_force(nx, ny, delta, dvx, dvy, spin, gamma_n, xi, k_n, k_t, gamma_t_ratio, mu, dt):
     """Force on i from one contact, and its new tangential spring.
 
     nx, ny: unit normal from j to i; delta [m] > 0: overlap (Eq. 4-4); dvx, dvy: v_i - v_j [m/s] at
-    the centres (for a wall, minus the wall's velocity at the contact point); spin = r_i w_i + r_j w_j
-    [m/s]; m_eff [kg]; xi [m]: tangential spring before the step; k_n [N/m]; damp: C of
-    `damping_coefficient` (gamma^n = C sqrt(m_eff), Eq. 4-12); k_t [N/m]; gamma_t_ratio: the
-    tangential dashpot as a fraction of the normal one; mu: Coulomb coefficient; dt [s].
+    the centres (for a wall, minus the wall's velocity at the contact point); spin = a_i w_i + a_j w_j
+    [m/s] (a: lever arms); gamma_n [kg/s]: the pair's normal damping, C sqrt(m_eff) from
+    `damping_coefficient` (Eq. 4-12); xi [m]: tangential spring before the step; k_n, k_t [N/m];
+    gamma_t_ratio: the tangential dashpot as a fraction of the normal one; mu: Coulomb coefficient.
     Returns (F_n, F_t, xi_new): F_n along n, F_t along t = (-n_y, n_x) [N]; the torque on i is
-    -r_i F_t (and on j, -r_j F_t: the same sense)."""
-    gamma_n = damp * math.sqrt(m_eff)
+    -a_i F_t (and on j, -a_j F_t: the same sense)."""
     v_n = dvx * nx + dvy * ny                       # > 0: separating (Eq. 4-5)
     f_n = k_n * delta - gamma_n * v_n               # Eq. 4-6
     v_t = dvx * -ny + dvy * nx - spin               # contact-point slip along t (Eq. 4-7, 4-8)

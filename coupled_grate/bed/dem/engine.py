@@ -44,10 +44,11 @@ def build_cells(x, y, n, x0, y0, size, ncx, ncy, head, nxt):
 
 
 @njit(cache=True)
-def build_neighbours(n, x, y, r, pid, head, nxt, x0, y0, size, ncx, ncy, walls, skin, nidx, nkey, nxi,
-                     nn, tmp_idx, tmp_key, tmp_xi):
-    """Rebuild every list (particles and walls within reach + skin), carrying springs over by key.
-    Returns OK or TOO_MANY_NEIGHBOURS."""
+def build_neighbours(n, x, y, r, m, pid, head, nxt, x0, y0, size, ncx, ncy, walls, mat, skin, nidx,
+                     nkey, nxi, ngam, nn, tmp_idx, tmp_key, tmp_xi):
+    """Rebuild every list (particles and walls within reach + skin), carrying springs over by key;
+    each entry also gets its pair's normal damping gamma_n = C sqrt(m_eff) (Eq. 4-12), fixed for
+    the pair. Returns OK or TOO_MANY_NEIGHBOURS."""
     slots = nidx.shape[1]
     for i in range(n):
         c = 0
@@ -82,15 +83,20 @@ def build_neighbours(n, x, y, r, pid, head, nxt, x0, y0, size, ncx, ncy, walls, 
                     break
         for a in range(slots):
             if a < c:
-                nidx[i, a], nkey[i, a], nxi[i, a] = tmp_idx[a], tmp_key[a], tmp_xi[a]
+                j = tmp_idx[a]
+                nidx[i, a], nkey[i, a], nxi[i, a] = j, tmp_key[a], tmp_xi[a]
+                if j >= 0:
+                    ngam[i, a] = mat[0, DAMP] * math.sqrt(m[i] * m[j] / (m[i] + m[j]))
+                else:
+                    ngam[i, a] = mat[1, DAMP] * math.sqrt(m[i])
             else:
-                nidx[i, a], nkey[i, a], nxi[i, a] = 0, EMPTY, 0.0
+                nidx[i, a], nkey[i, a], nxi[i, a], ngam[i, a] = 0, EMPTY, 0.0, 0.0
         nn[i] = c
     return OK
 
 
 @njit(cache=True, inline="always")
-def _forces(lo, hi, x, y, vx, vy, w, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy, tq):
+def _forces(lo, hi, x, y, vx, vy, w, r, nidx, nxi, ngam, nn, walls, mat, dt, fx, fy, tq):
     """Contact forces and torques on particles lo..hi-1 from their lists (each particle written
     only by its own iteration); a listed pair not in contact has its spring reset."""
     for i in range(lo, hi):
@@ -114,9 +120,8 @@ def _forces(lo, hi, x, y, vx, vy, w, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy
                 arm_i = r[i] - 0.5 * delta             # lever arms to the contact point, the
                 arm_j = r[j] - 0.5 * delta             # middle of the overlap (conserves L)
                 f_n, f_t, nxi[i, a] = pair_force(nx_, ny_, delta, vx[i] - vx[j], vy[i] - vy[j],
-                                                 arm_i * w[i] + arm_j * w[j], m[i] * m[j] / (m[i] + m[j]),
-                                                 nxi[i, a], mat[0, K_N], mat[0, DAMP], mat[0, K_T],
-                                                 mat[0, GAMMA_T], mat[0, MU], dt)
+                                                 arm_i * w[i] + arm_j * w[j], ngam[i, a], nxi[i, a],
+                                                 mat[0, K_N], mat[0, K_T], mat[0, GAMMA_T], mat[0, MU], dt)
             else:
                 k = -j - 1
                 delta, nx_, ny_, cx, cy = wall_gap(i, k, x, y, r, walls)
@@ -126,7 +131,7 @@ def _forces(lo, hi, x, y, vx, vy, w, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy
                 arm_i = r[i]
                 wvx, wvy = wall_velocity(k, cx, cy, walls)
                 f_n, f_t, nxi[i, a] = pair_force(nx_, ny_, delta, vx[i] - wvx, vy[i] - wvy,
-                                                 r[i] * w[i], m[i], nxi[i, a], mat[1, K_N], mat[1, DAMP],
+                                                 r[i] * w[i], ngam[i, a], nxi[i, a], mat[1, K_N],
                                                  mat[1, K_T], mat[1, GAMMA_T], mat[1, MU], dt)
             f_x += f_n * nx_ - f_t * ny_
             f_y += f_n * ny_ + f_t * nx_
@@ -137,17 +142,17 @@ def _forces(lo, hi, x, y, vx, vy, w, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy
 
 
 @njit(cache=True)
-def forces_serial(n, x, y, vx, vy, w, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy, tq):
-    _forces(0, n, x, y, vx, vy, w, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy, tq)
+def forces_serial(n, x, y, vx, vy, w, r, nidx, nxi, ngam, nn, walls, mat, dt, fx, fy, tq):
+    _forces(0, n, x, y, vx, vy, w, r, nidx, nxi, ngam, nn, walls, mat, dt, fx, fy, tq)
 
 
 @njit(cache=True, parallel=True)
-def forces_parallel(n, x, y, vx, vy, w, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy, tq, threads):
+def forces_parallel(n, x, y, vx, vy, w, r, nidx, nxi, ngam, nn, walls, mat, dt, fx, fy, tq, threads):
     """The same, one contiguous block of particles per thread (a `prange` over the particles
     themselves ran no faster than serial here); the results are those of `forces_serial`."""
     blocks = max(1, min(threads, n))
     for b in prange(blocks):
-        _forces(b * n // blocks, (b + 1) * n // blocks, x, y, vx, vy, w, r, m, nidx, nxi, nn, walls,
+        _forces(b * n // blocks, (b + 1) * n // blocks, x, y, vx, vy, w, r, nidx, nxi, ngam, nn, walls,
                 mat, dt, fx, fy, tq)
 
 
@@ -201,11 +206,11 @@ def predict(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, half_dt, px, py, pw):
 
 
 @njit(cache=True)
-def rebuild(n, x, y, r, pid, head, nxt, x0, y0, size, ncx, ncy, walls, skin, nidx, nkey, nxi, nn,
-            tmp_idx, tmp_key, tmp_xi, x_ref, y_ref, walls_ref):
+def rebuild(n, x, y, r, m, pid, head, nxt, x0, y0, size, ncx, ncy, walls, mat, skin, nidx, nkey, nxi,
+            ngam, nn, tmp_idx, tmp_key, tmp_xi, x_ref, y_ref, walls_ref):
     build_cells(x, y, n, x0, y0, size, ncx, ncy, head, nxt)
-    status = build_neighbours(n, x, y, r, pid, head, nxt, x0, y0, size, ncx, ncy, walls, skin, nidx,
-                              nkey, nxi, nn, tmp_idx, tmp_key, tmp_xi)
+    status = build_neighbours(n, x, y, r, m, pid, head, nxt, x0, y0, size, ncx, ncy, walls, mat, skin,
+                              nidx, nkey, nxi, ngam, nn, tmp_idx, tmp_key, tmp_xi)
     x_ref[:n] = x[:n]
     y_ref[:n] = y[:n]
     walls_ref[:, :] = walls
@@ -213,7 +218,7 @@ def rebuild(n, x, y, r, pid, head, nxt, x0, y0, size, ncx, ncy, walls, skin, nid
 
 
 @njit(cache=True)
-def run_steps(n_steps, step0, n, x, y, vx, vy, w, r, m, inertia, pid, head, nxt, nidx, nkey, nxi, nn,
+def run_steps(n_steps, step0, n, x, y, vx, vy, w, r, m, inertia, pid, head, nxt, nidx, nkey, nxi, ngam, nn,
               tmp_idx, tmp_key, tmp_xi, x_ref, y_ref, walls_ref, fx, fy, tq, x0, y0, size, ncx, ncy,
               walls, wall_base, wall_law, wall_par, skin, mat, gx, gy, dt, threads, pvx, pvy, pw):
     """n_steps of velocity Verlet from step index step0 (the forces of the last step are in fx, fy,
@@ -228,14 +233,14 @@ def run_steps(n_steps, step0, n, x, y, vx, vy, w, r, m, inertia, pid, head, nxt,
         place_walls((step0 + step + 1) * dt, wall_base, wall_law, wall_par, walls)
         if needs_rebuild(n, x, y, x_ref, y_ref, walls, walls_ref, skin):
             builds += 1
-            if rebuild(n, x, y, r, pid, head, nxt, x0, y0, size, ncx, ncy, walls, skin, nidx, nkey, nxi,
-                       nn, tmp_idx, tmp_key, tmp_xi, x_ref, y_ref, walls_ref) != OK:
+            if rebuild(n, x, y, r, m, pid, head, nxt, x0, y0, size, ncx, ncy, walls, mat, skin, nidx, nkey,
+                       nxi, ngam, nn, tmp_idx, tmp_key, tmp_xi, x_ref, y_ref, walls_ref) != OK:
                 return TOO_MANY_NEIGHBOURS, step, builds
         predict(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, half, pvx, pvy, pw)
         if threads > 1:
-            forces_parallel(n, x, y, pvx, pvy, pw, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy, tq, threads)
+            forces_parallel(n, x, y, pvx, pvy, pw, r, nidx, nxi, ngam, nn, walls, mat, dt, fx, fy, tq, threads)
         else:
-            forces_serial(n, x, y, pvx, pvy, pw, r, m, nidx, nxi, nn, walls, mat, dt, fx, fy, tq)
+            forces_serial(n, x, y, pvx, pvy, pw, r, nidx, nxi, ngam, nn, walls, mat, dt, fx, fy, tq)
         kick(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, half)
         for i in range(n):
             if not (math.isfinite(vx[i]) and math.isfinite(vy[i])):

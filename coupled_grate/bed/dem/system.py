@@ -62,6 +62,7 @@ class ParticleSystem:
         self.nidx = np.zeros((n, slots), np.int64)
         self.nkey = np.full((n, slots), engine.EMPTY, np.int64)
         self.nxi = np.zeros((n, slots))
+        self.ngam = np.zeros((n, slots))              # each entry's normal damping [kg/s]
         self.nn = np.zeros(n, np.int64)
         self.tmp_idx, self.tmp_key, self.tmp_xi = np.zeros(slots, np.int64), np.zeros(slots, np.int64), np.zeros(slots)
         self.x_ref, self.y_ref = np.zeros(n), np.zeros(n)
@@ -104,12 +105,14 @@ class ParticleSystem:
         return min(pair, self.pw.contact_time(m[0]))
 
     def _forces(self):
-        self._check(engine.rebuild(self.n, self.x, self.y, self.r, self.pid, self.head, self.nxt,
+        self._check(engine.rebuild(self.n, self.x, self.y, self.r, self.m, self.pid, self.head, self.nxt,
                                    self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls,
-                                   self.skin, self.nidx, self.nkey, self.nxi, self.nn, self.tmp_idx,
-                                   self.tmp_key, self.tmp_xi, self.x_ref, self.y_ref, self.walls_ref))
-        engine.forces_serial(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.nidx,
-                             self.nxi, self.nn, self.walls, self.mat, 0.0, self.fx, self.fy, self.tq)
+                                   self.mat, self.skin, self.nidx, self.nkey, self.nxi, self.ngam, self.nn,
+                                   self.tmp_idx, self.tmp_key, self.tmp_xi, self.x_ref, self.y_ref,
+                                   self.walls_ref))
+        engine.forces_serial(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.nidx,
+                             self.nxi, self.ngam, self.nn, self.walls, self.mat, 0.0, self.fx, self.fy,
+                             self.tq)
 
     def _check(self, status):
         if status == engine.TOO_MANY_NEIGHBOURS:
@@ -121,7 +124,7 @@ class ParticleSystem:
     def step(self, n_steps):
         status, done, builds = engine.run_steps(
             n_steps, self.steps, self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.inertia,
-            self.pid, self.head, self.nxt, self.nidx, self.nkey, self.nxi, self.nn, self.tmp_idx,
+            self.pid, self.head, self.nxt, self.nidx, self.nkey, self.nxi, self.ngam, self.nn, self.tmp_idx,
             self.tmp_key, self.tmp_xi, self.x_ref, self.y_ref, self.walls_ref, self.fx, self.fy, self.tq,
             self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.wall_base,
             self.wall_law, self.wall_par, self.skin, self.mat,
