@@ -51,6 +51,20 @@ def pair_force(nx, ny, delta, dvx, dvy, spin, gamma_n, xi, k_n, k_t, gamma_t_rat
     return f_n, f_t, xi_new
 
 
+@njit(cache=True, inline="always")
+def rolling_torque(m_r, w_rel, radius, f_n, k_n, mu_r, dt):
+    """Rolling resistance, elastic-plastic spring model (Ai et al. 2011, 'EPSD' without its dashpot):
+    M_r += -k_r w_rel dt with k_r = 2.25 k_n mu_r^2 R*^2, capped at mu_r R* |F_n|. w_rel [rad/s]:
+    w_i - w_j (or the wall's); R* [m]: the pair's r_i r_j / (r_i + r_j) (a wall: r_i). Returns the
+    new torque on i [N m] (on j it is exactly the opposite)."""
+    k_r = 2.25 * k_n * mu_r * mu_r * radius * radius
+    m_new = m_r - k_r * w_rel * dt
+    cap = mu_r * radius * abs(f_n)
+    if abs(m_new) > cap:
+        m_new = math.copysign(cap, m_new)
+    return m_new
+
+
 def tangential_stiffness(ratio, k_n, t_n, m_eff):
     """Eq. 4-10: k^t = kappa m_eff pi^2 / t_n^2 [N/m] with kappa the tangential-to-normal ratio."""
     return ratio * m_eff * math.pi ** 2 / t_n ** 2

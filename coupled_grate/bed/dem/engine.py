@@ -21,13 +21,14 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .contact import pair_force
-from .walls import AX, AY, BX, BY, place_walls, wall_gap, wall_velocity
+from .contact import pair_force, rolling_torque
+from .walls import AX, AY, BX, BY, OMEGA, place_walls, wall_gap, wall_velocity
 
 EMPTY = -(2 ** 62)                 # an unused list entry
 OK, TOO_MANY_NEIGHBOURS, NONFINITE = 0, 1, 2
 # material rows: 0 particle-particle, 1 particle-wall; columns:
-K_N, DAMP, K_T, GAMMA_T, MU = 0, 1, 2, 3, 4
+K_N, DAMP, K_T, GAMMA_T, MU, MU_R = 0, 1, 2, 3, 4, 5
+# per list entry: springs nxi[i, a] = (xi, M_r), pair constants npair[i, a] = (gamma_n, R*)
 
 
 @njit(cache=True)
@@ -76,21 +77,27 @@ def build_neighbours(n, x, y, r, m, pid, head, nxt, x0, y0, size, ncx, ncy, wall
                 tmp_key[c] = -(k + 1)
                 c += 1
         for a in range(c):                        # springs carried over by key
-            tmp_xi[a] = 0.0
+            tmp_xi[a, 0] = 0.0
+            tmp_xi[a, 1] = 0.0
             for b in range(nn[i]):
                 if nkey[i, b] == tmp_key[a]:
-                    tmp_xi[a] = nxi[i, b]
+                    tmp_xi[a, 0] = nxi[i, b, 0]
+                    tmp_xi[a, 1] = nxi[i, b, 1]
                     break
         for a in range(slots):
             if a < c:
                 j = tmp_idx[a]
-                nidx[i, a], nkey[i, a], nxi[i, a] = j, tmp_key[a], tmp_xi[a]
+                nidx[i, a], nkey[i, a] = j, tmp_key[a]
+                nxi[i, a, 0], nxi[i, a, 1] = tmp_xi[a, 0], tmp_xi[a, 1]
                 if j >= 0:
-                    ngam[i, a] = mat[0, DAMP] * math.sqrt(m[i] * m[j] / (m[i] + m[j]))
+                    ngam[i, a, 0] = mat[0, DAMP] * math.sqrt(m[i] * m[j] / (m[i] + m[j]))
+                    ngam[i, a, 1] = r[i] * r[j] / (r[i] + r[j])
                 else:
-                    ngam[i, a] = mat[1, DAMP] * math.sqrt(m[i])
+                    ngam[i, a, 0] = mat[1, DAMP] * math.sqrt(m[i])
+                    ngam[i, a, 1] = r[i]
             else:
-                nidx[i, a], nkey[i, a], nxi[i, a], ngam[i, a] = 0, EMPTY, 0.0, 0.0
+                nidx[i, a], nkey[i, a] = 0, EMPTY
+                nxi[i, a, 0] = nxi[i, a, 1] = ngam[i, a, 0] = ngam[i, a, 1] = 0.0
         nn[i] = c
     return OK
 
@@ -105,13 +112,14 @@ def _forces(lo, hi, x, y, vx, vy, w, r, nidx, nxi, ngam, nn, walls, mat, dt, fx,
         t_z = 0.0
         for a in range(nn[i]):
             j = nidx[i, a]
+            row = 0 if j >= 0 else 1
             if j >= 0:
                 dx = x[i] - x[j]
                 dy = y[i] - y[j]
                 d2 = dx * dx + dy * dy
                 reach = r[i] + r[j]
                 if d2 >= reach * reach or d2 <= 0.0:
-                    nxi[i, a] = 0.0
+                    nxi[i, a, 0] = nxi[i, a, 1] = 0.0
                     continue
                 dist = math.sqrt(d2)
                 nx_ = dx / dist
@@ -119,23 +127,28 @@ def _forces(lo, hi, x, y, vx, vy, w, r, nidx, nxi, ngam, nn, walls, mat, dt, fx,
                 delta = reach - dist
                 arm_i = r[i] - 0.5 * delta             # lever arms to the contact point, the
                 arm_j = r[j] - 0.5 * delta             # middle of the overlap (conserves L)
-                f_n, f_t, nxi[i, a] = pair_force(nx_, ny_, delta, vx[i] - vx[j], vy[i] - vy[j],
-                                                 arm_i * w[i] + arm_j * w[j], ngam[i, a], nxi[i, a],
-                                                 mat[0, K_N], mat[0, K_T], mat[0, GAMMA_T], mat[0, MU], dt)
+                spin = arm_i * w[i] + arm_j * w[j]
+                dvx, dvy, w_rel = vx[i] - vx[j], vy[i] - vy[j], w[i] - w[j]
             else:
                 k = -j - 1
                 delta, nx_, ny_, cx, cy = wall_gap(i, k, x, y, r, walls)
                 if delta <= 0.0 or (nx_ == 0.0 and ny_ == 0.0):
-                    nxi[i, a] = 0.0
+                    nxi[i, a, 0] = nxi[i, a, 1] = 0.0
                     continue
                 arm_i = r[i]
+                spin = r[i] * w[i]
                 wvx, wvy = wall_velocity(k, cx, cy, walls)
-                f_n, f_t, nxi[i, a] = pair_force(nx_, ny_, delta, vx[i] - wvx, vy[i] - wvy,
-                                                 r[i] * w[i], ngam[i, a], nxi[i, a], mat[1, K_N],
-                                                 mat[1, K_T], mat[1, GAMMA_T], mat[1, MU], dt)
+                dvx, dvy, w_rel = vx[i] - wvx, vy[i] - wvy, w[i] - walls[k, OMEGA]
+            f_n, f_t, nxi[i, a, 0] = pair_force(nx_, ny_, delta, dvx, dvy, spin, ngam[i, a, 0],
+                                                nxi[i, a, 0], mat[row, K_N], mat[row, K_T],
+                                                mat[row, GAMMA_T], mat[row, MU], dt)
             f_x += f_n * nx_ - f_t * ny_
             f_y += f_n * ny_ + f_t * nx_
             t_z -= arm_i * f_t
+            if mat[row, MU_R] > 0.0:
+                nxi[i, a, 1] = rolling_torque(nxi[i, a, 1], w_rel, ngam[i, a, 1], f_n, mat[row, K_N],
+                                              mat[row, MU_R], dt)
+                t_z += nxi[i, a, 1]
         fx[i] = f_x
         fy[i] = f_y
         tq[i] = t_z

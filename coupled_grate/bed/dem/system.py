@@ -17,18 +17,20 @@ from .walls import N_COLUMNS, Wall, place_walls, wall_arrays
 class Material:
     """Contact parameters of one kind of pair: k_n [N/m], e_n, tangential-to-normal ratio kappa
     (Eq. 4-10 gives k_t = kappa k_n / (1 + c^2), c = -ln(e_n)/pi, for every pair; or k_t [N/m]
-    given), the tangential dashpot as a fraction of the normal one, and the Coulomb coefficient mu."""
+    given), the tangential dashpot as a fraction of the normal one, the Coulomb coefficient mu, and
+    an optional rolling-resistance coefficient mu_r (contact.rolling_torque)."""
 
-    def __init__(self, k_n, e_n, mu, kappa=2.0 / 7.0, gamma_t_ratio=0.0, k_t=None):
+    def __init__(self, k_n, e_n, mu, kappa=2.0 / 7.0, gamma_t_ratio=0.0, k_t=None, mu_r=0.0):
         if not 0.0 < e_n <= 1.0:
             raise ValueError(f"restitution e_n = {e_n}: allowed 0 < e_n <= 1")
         self.k_n, self.e_n, self.mu, self.kappa, self.gamma_t_ratio = k_n, e_n, mu, kappa, gamma_t_ratio
+        self.mu_r = mu_r
         c = -math.log(e_n) / math.pi
         self.damp = damping_coefficient(e_n, k_n) if e_n < 1.0 else 0.0
         self.k_t = kappa * k_n / (1.0 + c * c) if k_t is None else float(k_t)
 
     def row(self):
-        return [self.k_n, self.damp, self.k_t, self.gamma_t_ratio, self.mu]
+        return [self.k_n, self.damp, self.k_t, self.gamma_t_ratio, self.mu, self.mu_r]
 
     def contact_time(self, m_eff):
         """t_n [s] of Eq. 4-13 for a pair of effective mass m_eff [kg]."""
@@ -61,10 +63,10 @@ class ParticleSystem:
         self.pid = np.arange(n, dtype=np.int64)
         self.nidx = np.zeros((n, slots), np.int64)
         self.nkey = np.full((n, slots), engine.EMPTY, np.int64)
-        self.nxi = np.zeros((n, slots))
-        self.ngam = np.zeros((n, slots))              # each entry's normal damping [kg/s]
+        self.nxi = np.zeros((n, slots, 2))            # each entry's springs: xi [m], M_r [N m]
+        self.ngam = np.zeros((n, slots, 2))           # its pair's gamma_n [kg/s] and R* [m]
         self.nn = np.zeros(n, np.int64)
-        self.tmp_idx, self.tmp_key, self.tmp_xi = np.zeros(slots, np.int64), np.zeros(slots, np.int64), np.zeros(slots)
+        self.tmp_idx, self.tmp_key, self.tmp_xi = np.zeros(slots, np.int64), np.zeros(slots, np.int64), np.zeros((slots, 2))
         self.x_ref, self.y_ref = np.zeros(n), np.zeros(n)
         self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
         self.pvx, self.pvy, self.pw_ = np.zeros(n), np.zeros(n), np.zeros(n)   # predicted velocities
@@ -164,5 +166,6 @@ class ParticleSystem:
             e += 0.5 * self.pw.k_n * np.sum(np.clip(gap, 0.0, None) ** 2)
         pair = self.nkey >= 0
         wall = (self.nkey < 0) & (self.nkey != engine.EMPTY)
-        e += 0.25 * self.pp.k_t * np.sum(self.nxi[pair] ** 2) + 0.5 * self.pw.k_t * np.sum(self.nxi[wall] ** 2)
+        xi = self.nxi[:, :, 0]
+        e += 0.25 * self.pp.k_t * np.sum(xi[pair] ** 2) + 0.5 * self.pw.k_t * np.sum(xi[wall] ** 2)
         return float(e)

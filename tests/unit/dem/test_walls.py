@@ -85,3 +85,18 @@ def test_bad_walls_are_refused():
         Wall.segment((0.0, 0.0), (1.0, 0.0), "wobble")
     with pytest.raises(ValueError, match="needs parameter 'omega'"):
         Wall.circle((0.0, 0.0), 0.1, "rotate", px=0.0, py=0.0)
+
+
+@pytest.mark.parametrize("mu_r", [0.02, 0.05])
+def test_rolling_resistance_decelerates_a_rolling_sphere_at_five_sevenths_mu_r_g(mu_r):
+    """A sphere rolling on a plane against a constant torque mu_r r m g: a = -(5/7) mu_r g."""
+    r = 0.005
+    mat = Material(1e4, 0.3, 0.5, mu_r=mu_r)
+    s = ParticleSystem([0.0], [r * 0.999], r, 700.0, pp=mat, pw=mat, box=(-1.0, -1.0, 3.0, 1.0),
+                       walls=[Wall.segment((-1.0, 0.0), (3.0, 0.0))])
+    s.vx[:], s.w[:] = 1.0, -1.0 / r                  # rolling from the start
+    s.step(3000)                                      # the rolling spring reaches its cap
+    v0, t0 = s.vx[0], s.steps * s.dt
+    s.step(20000)
+    a = (s.vx[0] - v0) / (s.steps * s.dt - t0)
+    assert a == pytest.approx(-5.0 / 7.0 * mu_r * 9.81, rel=0.02)
