@@ -59,8 +59,12 @@ class ParticleSystem:
             self.inertia = 0.5 * self.m * self.r ** 2
         else:
             raise ValueError(f"shape = {shape!r}: allowed 'sphere', 'disc'")
+        self.rho, self.shape, self.thickness = rho, shape, thickness
         self.vx, self.vy, self.w = np.zeros(n), np.zeros(n), np.zeros(n)
         self.pid = np.arange(n, dtype=np.int64)
+        self.birth = np.zeros(n)                       # time each particle entered [s]
+        self.next_id = n
+        self.outflow = []                              # (id, birth, exit time, mass) of removed particles
         self.nidx = np.zeros((n, slots), np.int64)
         self.nkey = np.full((n, slots), engine.EMPTY, np.int64)
         self.nxi = np.zeros((n, slots, 2))            # each entry's springs: xi [m], M_r [N m]
@@ -97,6 +101,66 @@ class ParticleSystem:
         self.steps = 0
         self.builds = 0
         self._forces()
+
+    PER_PARTICLE = ("x", "y", "vx", "vy", "w", "r", "m", "inertia", "pid", "birth", "nidx", "nkey",
+                    "nxi", "ngam", "nn", "x_ref", "y_ref", "fx", "fy", "tq", "pvx", "pvy", "pw_", "nxt")
+
+    @property
+    def time(self):
+        return self.steps * self.dt
+
+    def _reshape(self, keep=None, extra=None):
+        """Keep the particles of mask `keep` (order preserved), then append the rows of `extra`
+        (a dict of per-particle arrays); rebuild the lists (springs follow their ids)."""
+        for name in self.PER_PARTICLE:
+            a = getattr(self, name)
+            if keep is not None:
+                a = a[keep]
+            if extra is not None:
+                a = np.concatenate([a, extra[name]])
+            setattr(self, name, np.ascontiguousarray(a))
+        self.n = len(self.x)
+        if self.n and 2.0 * float(self.r.max()) + self.skin > self.cell:
+            self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*self.box, float(self.r.max()), self.skin)
+        if self.n and self.dt > 0.2 * self.smallest_contact_time():
+            raise ValueError(f"the new particles' contact time {self.smallest_contact_time():.3g} s is "
+                             f"too short for dt = {self.dt:.3g} s (allowed dt <= t_n / 5)")
+        self._forces()
+
+    def remove_outside(self):
+        """Remove the particles that left the box; their id, birth, exit time and mass go to
+        `outflow`. Returns the mass removed [kg]."""
+        x0, y0, x1, y1 = self.box
+        out = (self.x < x0) | (self.x > x1) | (self.y < y0) | (self.y > y1)
+        if not out.any():
+            return 0.0
+        t = self.time
+        self.outflow += [(int(i), float(b), t, float(m)) for i, b, m in
+                         zip(self.pid[out], self.birth[out], self.m[out])]
+        mass = float(self.m[out].sum())
+        self._reshape(keep=~out)
+        return mass
+
+    def insert(self, x, y, r, vx=0.0, vy=0.0):
+        """Add particles at rest (or at vx, vy) with new ids, born now."""
+        x = np.atleast_1d(np.asarray(x, float))
+        k = len(x)
+        r = np.broadcast_to(np.asarray(r, float), (k,)).copy()
+        m = self.rho * (4.0 / 3.0 * np.pi * r ** 3 if self.shape == "sphere" else np.pi * r ** 2 * self.thickness)
+        slots = self.nidx.shape[1]
+        zeros = np.zeros(k)
+        extra = dict(x=x, y=np.broadcast_to(np.asarray(y, float), (k,)).copy(),
+                     vx=np.broadcast_to(np.asarray(vx, float), (k,)).copy(),
+                     vy=np.broadcast_to(np.asarray(vy, float), (k,)).copy(), w=zeros, r=r, m=m,
+                     inertia=(0.4 if self.shape == "sphere" else 0.5) * m * r ** 2,
+                     pid=np.arange(self.next_id, self.next_id + k, dtype=np.int64),
+                     birth=np.full(k, self.time), nidx=np.zeros((k, slots), np.int64),
+                     nkey=np.full((k, slots), engine.EMPTY, np.int64), nxi=np.zeros((k, slots, 2)),
+                     ngam=np.zeros((k, slots, 2)), nn=np.zeros(k, np.int64), x_ref=zeros, y_ref=zeros,
+                     fx=zeros, fy=zeros, tq=zeros, pvx=zeros, pvy=zeros, pw_=zeros,
+                     nxt=np.zeros(k, np.int64))
+        self.next_id += k
+        self._reshape(extra=extra)
 
     def smallest_contact_time(self):
         """The shortest t_n (Eq. 4-13) of any pair: the two lightest particles, or the lightest on a wall."""

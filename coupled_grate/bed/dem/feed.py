@@ -1,0 +1,78 @@
+"""A DEM feeder: particles of a size distribution inserted at a mass rate into a region, without
+overlaps.
+
+The feeder keeps the fed mass at the rate: at each call it inserts as many particles as the mass
+due allows (drawing each size from the distribution, by number or by mass fractions), each at a
+random position in its region that overlaps no particle already there. When the region is full it
+inserts what fits and carries the rest over (`deficit`), so a blocked feeder never overlaps
+particles. Its random generator is seeded, so a run is repeatable.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+class Feeder:
+    """region (x0, y0, x1, y1) [m]; rate [kg/s]; diameters [m] with fractions by "number" or
+    "mass"; density rho [kg/m3] (spheres); seed of the random generator; tries per particle."""
+
+    def __init__(self, region, rate, diameters, fractions, rho, basis="number", seed=0, tries=50):
+        fractions = np.asarray(fractions, float)
+        if basis not in ("number", "mass"):
+            raise ValueError(f"fraction basis {basis!r}: allowed 'number', 'mass'")
+        if len(fractions) != len(diameters) or np.any(fractions < 0) or fractions.sum() <= 0:
+            raise ValueError("fractions: one non-negative value per diameter, not all zero")
+        d = np.asarray(diameters, float)
+        mass = rho * np.pi * d ** 3 / 6.0
+        p = fractions / mass if basis == "mass" else fractions   # number fractions either way
+        self.region, self.rate, self.d, self.p = region, float(rate), d, p / p.sum()
+        self.mass_of = mass
+        self.rng = np.random.default_rng(seed)
+        self.tries = tries
+        self.fed = 0.0
+        self.next_size = self._draw()
+
+    def _draw(self):
+        return int(self.rng.choice(len(self.d), p=self.p))
+
+    @property
+    def deficit(self):
+        """Mass [kg] the feeder is behind its rate at its last call (a blocked region)."""
+        return self._deficit if hasattr(self, "_deficit") else 0.0
+
+    def feed(self, system):
+        """Insert into `system` what is due at its current time; returns the mass inserted [kg]."""
+        due = self.rate * system.time - self.fed
+        xs, ys, rs = [], [], []
+        inserted = 0.0
+        x0, y0, x1, y1 = self.region
+        while due >= self.mass_of[self.next_size]:
+            r = 0.5 * self.d[self.next_size]
+            spot = self._place(system, xs, ys, rs, r, x0, y0, x1, y1)
+            if spot is None:
+                break
+            xs.append(spot[0])
+            ys.append(spot[1])
+            rs.append(r)
+            due -= self.mass_of[self.next_size]
+            inserted += self.mass_of[self.next_size]
+            self.next_size = self._draw()
+        self.fed += inserted
+        self._deficit = max(0.0, due - self.mass_of[self.next_size])
+        if xs:
+            system.insert(xs, ys, rs)
+        return float(inserted)
+
+    def _place(self, system, xs, ys, rs, r, x0, y0, x1, y1):
+        """A random spot in the region clear of every particle (existing and just placed)."""
+        near = ((system.x > x0 - 2 * r - system.r) & (system.x < x1 + 2 * r + system.r)
+                & (system.y > y0 - 2 * r - system.r) & (system.y < y1 + 2 * r + system.r))
+        ox = np.concatenate([system.x[near], xs])
+        oy = np.concatenate([system.y[near], ys])
+        orad = np.concatenate([system.r[near], rs])
+        for _ in range(self.tries):
+            px = self.rng.uniform(x0 + r, x1 - r)
+            py = self.rng.uniform(y0 + r, y1 - r)
+            if not np.any((ox - px) ** 2 + (oy - py) ** 2 < (orad + r) ** 2):
+                return px, py
+        return None

@@ -1,0 +1,69 @@
+"""DEM inflow and outflow: mass accounting, ids, birth times, no overlaps, a blocked feeder."""
+import numpy as np
+import pytest
+
+from coupled_grate.bed.dem.feed import Feeder
+from coupled_grate.bed.dem.system import Material, ParticleSystem
+from coupled_grate.bed.dem.walls import Wall
+
+MAT = Material(1000.0, 0.3, 0.5)
+
+
+def bin_system(floor=True):
+    walls = [Wall.segment((0.0, 0.0), (0.0, 0.5)), Wall.segment((0.3, 0.0), (0.3, 0.5))]
+    if floor:
+        walls.append(Wall.segment((0.0, 0.0), (0.3, 0.0)))
+    return ParticleSystem([], [], 0.004, 700.0, pp=MAT, pw=MAT, box=(0.0, -0.05, 0.3, 0.6), walls=walls,
+                          dt=1e-5)
+
+
+def overlaps(s, new=None):
+    """The smallest gap [m] between the particles of mask `new` (default all) and every other."""
+    new = np.ones(s.n, bool) if new is None else new
+    d = np.hypot(s.x[new, None] - s.x[None, :], s.y[new, None] - s.y[None, :])
+    d[np.arange(new.sum()), np.nonzero(new)[0]] = np.inf
+    return np.min(d - (s.r[new, None] + s.r[None, :]))
+
+
+def test_feeder_keeps_its_rate_with_its_size_distribution_and_no_overlaps():
+    s = bin_system()
+    f = Feeder((0.02, 0.3, 0.28, 0.5), 0.05, [0.006, 0.01], [0.5, 0.5], 700.0, basis="mass", seed=3)
+    for _ in range(40):
+        s.step(500)
+        f.feed(s)
+        new = s.birth == s.time
+        if new.any():
+            assert overlaps(s, new) >= 0.0                         # inserted clear of everything
+    assert f.fed == pytest.approx(0.05 * s.time, abs=f.mass_of.max())
+    assert float(s.m.sum()) == pytest.approx(f.fed, rel=1e-12)
+    small, large = np.isclose(s.r, 0.003), np.isclose(s.r, 0.005)
+    assert small.sum() + large.sum() == s.n
+    assert s.m[small].sum() / s.m.sum() == pytest.approx(0.5, abs=0.15)   # mass fractions, sampled
+    assert len(set(s.pid.tolist())) == s.n and np.all(np.diff(s.birth) >= 0)
+
+
+def test_particles_leaving_the_box_are_counted_with_their_residence_time():
+    s = bin_system(floor=False)
+    s.insert(np.linspace(0.02, 0.28, 20), 0.3, 0.004)
+    total = float(s.m.sum())
+    out = 0.0
+    for _ in range(60):
+        s.step(1000)
+        out += s.remove_outside()
+    assert s.n == 0 and out == pytest.approx(total, rel=1e-12)
+    ids, births, exits, masses = zip(*s.outflow)
+    assert sorted(ids) == list(range(20)) and all(b == 0.0 for b in births)
+    fall = np.sqrt(2 * (0.3 + 0.05) / 9.81)                   # free fall to the box's bottom
+    assert min(exits) >= fall - 0.01 and max(exits) <= fall + 0.02
+
+
+def test_a_feeder_into_a_full_region_waits_without_overlapping():
+    s = bin_system()
+    g = np.arange(0.006, 0.3, 0.0081)
+    x, y = np.meshgrid(g, np.arange(0.006, 0.2, 0.0081))
+    s.insert(x.ravel(), y.ravel(), 0.004)
+    f = Feeder((0.0, 0.0, 0.3, 0.2), 1.0, [0.008], [1.0], 700.0, seed=1)
+    s.step(100)
+    before = s.n
+    inserted = f.feed(s)
+    assert inserted == 0.0 and f.deficit > 0.0 and s.n == before
