@@ -32,6 +32,14 @@ class Feeder:
         self.fed = 0.0
         self.next_size = self._draw()
 
+    def state(self) -> dict:
+        """The feeder's part of a checkpoint: its random generator, the mass fed, the next size."""
+        return dict(rng=self.rng.bit_generator.state, fed=self.fed, next_size=self.next_size)
+
+    def restore(self, st: dict) -> None:
+        self.rng.bit_generator.state = st["rng"]
+        self.fed, self.next_size = float(st["fed"]), int(st["next_size"])
+
     def _draw(self):
         return int(self.rng.choice(len(self.d), p=self.p))
 

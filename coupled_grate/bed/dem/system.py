@@ -162,6 +162,26 @@ class ParticleSystem:
         self.next_id += k
         self._reshape(extra=extra)
 
+    def state(self) -> dict:
+        """Everything needed to continue bit for bit: the particle arrays with their lists and
+        springs, the step count, the next id and the outflow log (walls follow from the time)."""
+        st = {name: getattr(self, name).copy() for name in self.PER_PARTICLE}
+        st.update(steps=np.int64(self.steps), next_id=np.int64(self.next_id), builds=np.int64(self.builds),
+                  outflow=np.array(self.outflow, float).reshape(-1, 4), walls_ref=self.walls_ref.copy())
+        return st
+
+    def restore(self, st: dict) -> None:
+        """Continue from `state()` (of a system built with the same materials, walls and box)."""
+        for name in self.PER_PARTICLE:
+            setattr(self, name, np.array(st[name]))
+        self.n = len(self.x)
+        self.steps, self.next_id, self.builds = int(st["steps"]), int(st["next_id"]), int(st["builds"])
+        self.outflow = [(int(i), b, t, m) for i, b, t, m in np.asarray(st["outflow"]).reshape(-1, 4)]
+        place_walls(self.time, self.wall_base, self.wall_law, self.wall_par, self.walls)
+        self.walls_ref = np.array(st["walls_ref"])
+        if self.n and 2.0 * float(self.r.max()) + self.skin > self.cell:
+            self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*self.box, float(self.r.max()), self.skin)
+
     def smallest_contact_time(self):
         """The shortest t_n (Eq. 4-13) of any pair: the two lightest particles, or the lightest on a wall."""
         if self.n == 0:

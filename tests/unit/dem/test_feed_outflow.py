@@ -67,3 +67,31 @@ def test_a_feeder_into_a_full_region_waits_without_overlapping():
     before = s.n
     inserted = f.feed(s)
     assert inserted == 0.0 and f.deficit > 0.0 and s.n == before
+
+
+def test_restart_from_a_state_is_bit_for_bit():
+    """Feeding, moving walls and outflow across the restart: the continued run equals the
+    uninterrupted one exactly (serial mode)."""
+    def build():
+        walls = [Wall.segment((0.0, 0.0), (0.3, 0.0), "oscillate", ax=0.0, ay=0.002, frequency=8.0),
+                 Wall.segment((0.0, 0.0), (0.0, 0.5)), Wall.segment((0.3, 0.0), (0.3, 0.5))]
+        s = ParticleSystem([], [], 0.004, 700.0, pp=MAT, pw=MAT, box=(0.0, -0.05, 0.3, 0.6), walls=walls,
+                           dt=1e-5)
+        return s, Feeder((0.02, 0.3, 0.28, 0.5), 0.05, [0.006, 0.008], [1, 1], 700.0, seed=5)
+
+    def advance(s, f, chunks):
+        for _ in range(chunks):
+            s.step(500)
+            f.feed(s)
+            s.remove_outside()
+
+    a, fa = build()
+    advance(a, fa, 10)
+    saved, saved_feed = a.state(), fa.state()
+    advance(a, fa, 10)
+    b, fb = build()
+    b.restore(saved)
+    fb.restore(saved_feed)
+    advance(b, fb, 10)
+    for name, value in a.state().items():
+        assert np.array_equal(value, b.state()[name]), name
