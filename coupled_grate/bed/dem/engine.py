@@ -209,6 +209,22 @@ def make_cells(x0, y0, x1, y1, r_max, skin):
 
 
 @njit(cache=True)
+def fluid_forces(n, r, m, vx, vy, fluid, rho_p, gx, gy, fx, fy):
+    """Buoyancy and drag of a surrounding fluid (dissertation section 4.1), added to fx, fy [N]:
+    F_b = -rho_f V g with V = m / rho_p, F_d = 1/2 rho_f C_D pi r^2 |u_f - v| (u_f - v).
+    fluid = (rho_f [kg/m3], u_f, v_f [m/s], C_D); nothing when rho_f = 0."""
+    rho_f, uf, vf, cd = fluid[0], fluid[1], fluid[2], fluid[3]
+    if rho_f <= 0.0:
+        return
+    for i in range(n):
+        vol = m[i] / rho_p
+        dx, dy = uf - vx[i], vf - vy[i]
+        k = 0.5 * rho_f * cd * math.pi * r[i] * r[i] * math.sqrt(dx * dx + dy * dy)
+        fx[i] += -rho_f * vol * gx + k * dx
+        fy[i] += -rho_f * vol * gy + k * dy
+
+
+@njit(cache=True)
 def predict(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, half_dt, px, py, pw):
     """Velocities at the end of the step predicted from the last forces, for the dashpots: with the
     half-step velocities the damping lags by dt / 2 and e_n is only first-order accurate in dt."""
@@ -233,7 +249,8 @@ def rebuild(n, x, y, r, m, pid, head, nxt, x0, y0, size, ncx, ncy, walls, mat, s
 @njit(cache=True)
 def run_steps(n_steps, step0, n, x, y, vx, vy, w, r, m, inertia, pid, head, nxt, nidx, nkey, nxi, ngam, nn,
               tmp_idx, tmp_key, tmp_xi, x_ref, y_ref, walls_ref, fx, fy, tq, x0, y0, size, ncx, ncy,
-              walls, wall_base, wall_law, wall_par, skin, mat, gx, gy, dt, threads, pvx, pvy, pw):
+              walls, wall_base, wall_law, wall_par, skin, mat, gx, gy, dt, threads, pvx, pvy, pw,
+              fluid, rho_p):
     """n_steps of velocity Verlet from step index step0 (the forces of the last step are in fx, fy,
     tq on entry and exit; the walls are placed by their laws at each step's end time);
     `threads` > 1 computes the forces in that many blocks in parallel. Returns (status, steps done,
@@ -254,6 +271,7 @@ def run_steps(n_steps, step0, n, x, y, vx, vy, w, r, m, inertia, pid, head, nxt,
             forces_parallel(n, x, y, pvx, pvy, pw, r, nidx, nxi, ngam, nn, walls, mat, dt, fx, fy, tq, threads)
         else:
             forces_serial(n, x, y, pvx, pvy, pw, r, nidx, nxi, ngam, nn, walls, mat, dt, fx, fy, tq)
+        fluid_forces(n, r, m, pvx, pvy, fluid, rho_p, gx, gy, fx, fy)
         kick(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, half)
         for i in range(n):
             if not (math.isfinite(vx[i]) and math.isfinite(vy[i])):

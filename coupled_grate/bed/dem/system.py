@@ -41,12 +41,14 @@ class ParticleSystem:
     """Particles in a box [x0, x1] x [y0, y1] with segment walls; `step(n)` advances n steps of dt."""
 
     def __init__(self, x, y, r, rho, *, pp: Material, pw: Material, box, walls=(), gravity=(0.0, -9.81),
-                 dt=None, safety=0.02, slots=16, skin=None, parallel=False, shape="sphere", thickness=None):
+                 dt=None, safety=0.02, slots=16, skin=None, parallel=False, shape="sphere", thickness=None,
+                 fluid=None):
         """x, y [m]: centres; r [m]: radii; rho [kg/m3]; pp, pw: particle-particle and particle-wall
         materials; box (x0, y0, x1, y1) [m]; walls: `Wall`s, or rows (x0, y0, x1, y1, vx, vy) of
         translating segments; dt [s] (default
         `safety` times the shortest contact time); slots: neighbour-list entries per particle;
-        skin [m] of the lists (default 0.2 of the smallest diameter)."""
+        skin [m] of the lists (default 0.2 of the smallest diameter); fluid: optional (rho_f [kg/m3],
+        u_f, v_f [m/s], C_D) for buoyancy and drag (engine.fluid_forces)."""
         n = len(x)
         self.n = n
         self.x, self.y = np.array(x, float), np.array(y, float)
@@ -60,6 +62,7 @@ class ParticleSystem:
         else:
             raise ValueError(f"shape = {shape!r}: allowed 'sphere', 'disc'")
         self.rho, self.shape, self.thickness = rho, shape, thickness
+        self.fluid = np.array(fluid if fluid is not None else (0.0, 0.0, 0.0, 0.0), float)
         self.vx, self.vy, self.w = np.zeros(n), np.zeros(n), np.zeros(n)
         self.pid = np.arange(n, dtype=np.int64)
         self.birth = np.zeros(n)                       # time each particle entered [s]
@@ -199,6 +202,8 @@ class ParticleSystem:
         engine.forces_serial(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.nidx,
                              self.nxi, self.ngam, self.nn, self.walls, self.mat, 0.0, self.fx, self.fy,
                              self.tq)
+        engine.fluid_forces(self.n, self.r, self.m, self.vx, self.vy, self.fluid, self.rho, self.gx,
+                            self.gy, self.fx, self.fy)
 
     def _check(self, status):
         if status == engine.TOO_MANY_NEIGHBOURS:
@@ -214,7 +219,7 @@ class ParticleSystem:
             self.tmp_key, self.tmp_xi, self.x_ref, self.y_ref, self.walls_ref, self.fx, self.fy, self.tq,
             self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.wall_base,
             self.wall_law, self.wall_par, self.skin, self.mat,
-            self.gx, self.gy, self.dt, self.threads(), self.pvx, self.pvy, self.pw_)
+            self.gx, self.gy, self.dt, self.threads(), self.pvx, self.pvy, self.pw_, self.fluid, self.rho)
         self.steps += done
         self.builds += builds
         self._check(status)

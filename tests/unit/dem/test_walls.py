@@ -100,3 +100,15 @@ def test_rolling_resistance_decelerates_a_rolling_sphere_at_five_sevenths_mu_r_g
     s.step(20000)
     a = (s.vx[0] - v0) / (s.steps * s.dt - t0)
     assert a == pytest.approx(-5.0 / 7.0 * mu_r * 9.81, rel=0.02)
+
+
+def test_a_sphere_falling_through_a_fluid_reaches_its_terminal_velocity():
+    """Buoyancy and drag (section 4.1): v_t = sqrt(4 g d (rho_p - rho_f) / (3 rho_f C_D)); a light
+    sphere (0.16 m/s, relaxation time 0.02 s) falls for 1 s."""
+    d, rho_p, rho_f, cd = 0.01, 1.3, 1.2, 0.44
+    mat = Material(1000.0, 0.3, 0.5)
+    s = ParticleSystem([0.0], [0.5], d / 2, rho_p, pp=mat, pw=mat, box=(-1.0, -1.0, 1.0, 1.0),
+                       fluid=(rho_f, 0.0, 0.0, cd))
+    s.step(int(1.0 / s.dt))
+    v_t = math.sqrt(4 * 9.81 * d * (rho_p - rho_f) / (3 * rho_f * cd))
+    assert -s.vy[0] == pytest.approx(v_t, rel=1e-3)
