@@ -38,7 +38,8 @@ class Material:
 
 
 class ParticleSystem:
-    """Particles in a box [x0, x1] x [y0, y1] with segment walls; `step(n)` advances n steps of dt."""
+    """Particles in a box [x0, x1] x [y0, y1] with walls (segments, circles); `step(n)` advances n
+    steps of dt; `insert` / `remove_outside` change the particles between calls."""
 
     def __init__(self, x, y, r, rho, *, pp: Material, pw: Material, box, walls=(), gravity=(0.0, -9.81),
                  dt=None, safety=0.02, slots=16, skin=None, parallel=False, shape="sphere", thickness=None,
@@ -53,15 +54,10 @@ class ParticleSystem:
         self.n = n
         self.x, self.y = np.array(x, float), np.array(y, float)
         self.r = np.broadcast_to(np.asarray(r, float), (n,)).copy()
-        if shape == "sphere":
-            self.m = rho * 4.0 / 3.0 * np.pi * self.r ** 3
-            self.inertia = 0.4 * self.m * self.r ** 2
-        elif shape == "disc":
-            self.m = rho * np.pi * self.r ** 2 * thickness
-            self.inertia = 0.5 * self.m * self.r ** 2
-        else:
+        if shape not in ("sphere", "disc"):
             raise ValueError(f"shape = {shape!r}: allowed 'sphere', 'disc'")
         self.rho, self.shape, self.thickness = rho, shape, thickness
+        self.m, self.inertia = self.mass_and_inertia(self.r)
         self.fluid = np.array(fluid if fluid is not None else (0.0, 0.0, 0.0, 0.0), float)
         self.vx, self.vy, self.w = np.zeros(n), np.zeros(n), np.zeros(n)
         self.pid = np.arange(n, dtype=np.int64)
@@ -104,6 +100,15 @@ class ParticleSystem:
         self.steps = 0
         self.builds = 0
         self._forces()
+
+    def mass_and_inertia(self, r):
+        """Mass [kg] and moment of inertia [kg m2] of spheres (rho 4/3 pi r^3, 2/5 m r^2) or discs
+        (rho pi r^2 t, 1/2 m r^2) of radii r."""
+        if self.shape == "sphere":
+            m = self.rho * 4.0 / 3.0 * np.pi * r ** 3
+            return m, 0.4 * m * r ** 2
+        m = self.rho * np.pi * r ** 2 * self.thickness
+        return m, 0.5 * m * r ** 2
 
     PER_PARTICLE = ("x", "y", "vx", "vy", "w", "r", "m", "inertia", "pid", "birth", "nidx", "nkey",
                     "nxi", "ngam", "nn", "x_ref", "y_ref", "fx", "fy", "tq", "pvx", "pvy", "pw_", "nxt")
@@ -149,13 +154,13 @@ class ParticleSystem:
         x = np.atleast_1d(np.asarray(x, float))
         k = len(x)
         r = np.broadcast_to(np.asarray(r, float), (k,)).copy()
-        m = self.rho * (4.0 / 3.0 * np.pi * r ** 3 if self.shape == "sphere" else np.pi * r ** 2 * self.thickness)
+        m, inertia = self.mass_and_inertia(r)
         slots = self.nidx.shape[1]
         zeros = np.zeros(k)
         extra = dict(x=x, y=np.broadcast_to(np.asarray(y, float), (k,)).copy(),
                      vx=np.broadcast_to(np.asarray(vx, float), (k,)).copy(),
                      vy=np.broadcast_to(np.asarray(vy, float), (k,)).copy(), w=zeros, r=r, m=m,
-                     inertia=(0.4 if self.shape == "sphere" else 0.5) * m * r ** 2,
+                     inertia=inertia,
                      pid=np.arange(self.next_id, self.next_id + k, dtype=np.int64),
                      birth=np.full(k, self.time), nidx=np.zeros((k, slots), np.int64),
                      nkey=np.full((k, slots), engine.EMPTY, np.int64), nxi=np.zeros((k, slots, 2)),
