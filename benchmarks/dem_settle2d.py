@@ -57,7 +57,7 @@ def main():
             s.step(args.steps)
             wall = time.perf_counter() - t0
             out.append(wall / (s.n * args.steps) * 1e9)
-        contacts = np.count_nonzero((s.nkey >= 0) & (s.nxi[:, :, 0] != 0.0)) / s.n
+        contacts = 2 * np.count_nonzero((s.nkey[:s.start[s.n]] >= 0) & (s.nxi[:s.start[s.n], 0] != 0.0)) / s.n
         print(f"threads {threads}: phase 1 {out[0]:.1f} ns, phase 2 (dense) {out[1]:.1f} ns per particle-step; "
               f"max y {s.y.max():.4f} m, kinetic energy {s.kinetic_energy():.4g} J, "
               f"{contacts:.2f} sliding-or-sticking particle contacts per particle, {s.builds} list builds")

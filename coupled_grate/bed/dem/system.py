@@ -42,14 +42,12 @@ class ParticleSystem:
     steps of dt; `insert` / `remove_outside` change the particles between calls."""
 
     def __init__(self, x, y, r, rho, *, pp: Material, pw: Material, box, walls=(), gravity=(0.0, -9.81),
-                 dt=None, safety=0.02, slots=16, skin=None, parallel=False, shape="sphere", thickness=None,
-                 fluid=None):
+                 dt=None, safety=0.02, skin=None, parallel=False, shape="sphere", thickness=None, fluid=None):
         """x, y [m]: centres; r [m]: radii; rho [kg/m3]; pp, pw: particle-particle and particle-wall
         materials; box (x0, y0, x1, y1) [m]; walls: `Wall`s, or rows (x0, y0, x1, y1, vx, vy) of
-        translating segments; dt [s] (default
-        `safety` times the shortest contact time); slots: neighbour-list entries per particle;
-        skin [m] of the lists (default 0.2 of the smallest diameter); fluid: optional (rho_f [kg/m3],
-        u_f, v_f [m/s], C_D) for buoyancy and drag (engine.fluid_forces)."""
+        translating segments; dt [s] (default `safety` times the shortest contact time); skin [m] of
+        the lists (default 0.4 of the smallest radius); fluid: optional (rho_f [kg/m3], u_f, v_f
+        [m/s], C_D) for buoyancy and drag (engine.fluid_forces)."""
         n = len(x)
         self.n = n
         self.x, self.y = np.array(x, float), np.array(y, float)
@@ -64,16 +62,11 @@ class ParticleSystem:
         self.birth = np.zeros(n)                       # time each particle entered [s]
         self.next_id = n
         self.outflow = []                              # (id, birth, exit time, mass) of removed particles
-        self.nidx = np.zeros((n, slots), np.int64)
-        self.nkey = np.full((n, slots), engine.EMPTY, np.int64)
-        self.nxi = np.zeros((n, slots, 2))            # each entry's springs: xi [m], M_r [N m]
-        self.ngam = np.zeros((n, slots, 2))           # its pair's gamma_n [kg/s] and R* [m]
-        self.nn = np.zeros(n, np.int64)
-        self.tmp_idx, self.tmp_key, self.tmp_xi = np.zeros(slots, np.int64), np.zeros(slots, np.int64), np.zeros((slots, 2))
         self.x_ref, self.y_ref = np.zeros(n), np.zeros(n)
         self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
         self.pvx, self.pvy, self.pw_ = np.zeros(n), np.zeros(n), np.zeros(n)   # predicted velocities
         self.nxt = np.zeros(n, np.int64)
+        self._allocate_lists(4 * n + 64)
         self.mat = np.array([pp.row(), pw.row()])
         self.pp, self.pw = pp, pw
         walls = [w if isinstance(w, Wall) else Wall.segment(tuple(w[:2]), tuple(w[2:4]), "translate",
@@ -84,11 +77,8 @@ class ParticleSystem:
         self.walls_ref = self.walls.copy()
         self.gx, self.gy = gravity
         self.box = box
-        r_min, r_max = (float(self.r.min()), float(self.r.max())) if n else (0.0, 0.0)
-        self.skin = 0.4 * r_min if skin is None else float(skin)
-        if n == 0:                                 # one cell: nothing to find in it
-            r_max = 0.5 * max(box[2] - box[0], box[3] - box[1])
-        self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*box, r_max, self.skin)
+        self.skin = 0.4 * float(self.r.min()) if skin is None and n else float(skin or 0.0)
+        self._make_cells()
         self.t_n = self.smallest_contact_time()
         if dt is None and not math.isfinite(self.t_n):
             raise ValueError("no particles: the time step cannot follow from a contact time; give dt")
@@ -97,9 +87,47 @@ class ParticleSystem:
             raise ValueError(f"dt = {self.dt:.3g} s exceeds the stability limit of the contacts: "
                              f"allowed dt <= t_n / 5 = {0.2 * self.t_n:.3g} s (Eq. 4-13)")
         self.parallel = parallel
+        self.logs = (np.zeros((1, 0), np.int64), np.zeros((1, 0, 3)))   # per-thread reaction logs
         self.steps = 0
         self.builds = 0
+        self._build(np.arange(n))
         self._forces()
+
+    def _allocate_lists(self, capacity, keep_saved=False):
+        """List arrays for `capacity` entries (engine: start, nidx, nkey, nxi, ngam and the saved
+        copy old_start, old_key, old_xi); keep_saved: carry the saved copy over."""
+        n = self.n
+        self.start = np.zeros(n + 1, np.int64)
+        self.nidx, self.nkey = np.zeros(capacity, np.int64), np.zeros(capacity, np.int64)
+        self.nxi, self.ngam = np.zeros((capacity, 2)), np.zeros((capacity, 2))
+        old_key, old_xi = np.zeros(capacity, np.int64), np.zeros((capacity, 2))
+        if keep_saved:
+            k = min(len(self.old_key), capacity)
+            old_key[:k], old_xi[:k] = self.old_key[:k], self.old_xi[:k]
+        else:
+            self.old_start = np.zeros(n + 1, np.int64)
+        self.old_key, self.old_xi = old_key, old_xi
+
+    def _make_cells(self):
+        self.cell, self.ncx, self.ncy, self.head = engine.make_cells(self.box, self.r, self.skin,
+                                                                     max_cells=16 * self.n + 1024)
+
+    def _build(self, prev):
+        """Build the lists from the saved copy (prev[i]: particle i's index in it, -1 if new),
+        enlarging the arrays until they hold every entry."""
+        while True:
+            engine.build_cells(self.x, self.y, self.n, self.box[0], self.box[1], self.cell, self.ncx,
+                               self.ncy, self.head, self.nxt)
+            status, need = engine.build_lists(
+                self.n, self.x, self.y, self.r, self.m, self.pid, self.head, self.nxt, self.box[0],
+                self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.mat, self.skin, self.start,
+                self.nidx, self.nkey, self.nxi, self.ngam, self.old_start, self.old_key, self.old_xi, prev)
+            if status == engine.OK:
+                break
+            self._allocate_lists(2 * need, keep_saved=True)
+        self.x_ref[:] = self.x
+        self.y_ref[:] = self.y
+        self.walls_ref[:] = self.walls
 
     def mass_and_inertia(self, r):
         """Mass [kg] and moment of inertia [kg m2] of spheres (rho 4/3 pi r^3, 2/5 m r^2) or discs
@@ -110,8 +138,9 @@ class ParticleSystem:
         m = self.rho * np.pi * r ** 2 * self.thickness
         return m, 0.5 * m * r ** 2
 
-    PER_PARTICLE = ("x", "y", "vx", "vy", "w", "r", "m", "inertia", "pid", "birth", "nidx", "nkey",
-                    "nxi", "ngam", "nn", "x_ref", "y_ref", "fx", "fy", "tq", "pvx", "pvy", "pw_", "nxt")
+    PER_PARTICLE = ("x", "y", "vx", "vy", "w", "r", "m", "inertia", "pid", "birth", "x_ref", "y_ref",
+                    "fx", "fy", "tq", "pvx", "pvy", "pw_", "nxt")
+    LISTS = ("nidx", "nkey", "nxi", "ngam")
 
     @property
     def time(self):
@@ -119,7 +148,11 @@ class ParticleSystem:
 
     def _reshape(self, keep=None, extra=None):
         """Keep the particles of mask `keep` (order preserved), then append the rows of `extra`
-        (a dict of per-particle arrays); rebuild the lists (springs follow their ids)."""
+        (a dict of per-particle arrays); rebuild the lists (springs follow their owners)."""
+        prev = np.arange(self.n) if keep is None else np.flatnonzero(keep)
+        n_new = len(prev) + (0 if extra is None else len(extra["x"]))
+        self.old_start = np.zeros(max(self.n, n_new) + 1, np.int64)     # the saved copy, before and after
+        engine.save_lists(self.n, self.start, self.nkey, self.nxi, self.old_start, self.old_key, self.old_xi)
         for name in self.PER_PARTICLE:
             a = getattr(self, name)
             if keep is not None:
@@ -127,12 +160,17 @@ class ParticleSystem:
             if extra is not None:
                 a = np.concatenate([a, extra[name]])
             setattr(self, name, np.ascontiguousarray(a))
+        if extra is not None:
+            prev = np.concatenate([prev, np.full(len(extra["x"]), -1)])
         self.n = len(self.x)
-        if self.n and 2.0 * float(self.r.max()) + self.skin > self.cell:
-            self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*self.box, float(self.r.max()), self.skin)
+        self.start = np.zeros(self.n + 1, np.int64)
+        if self.n and self.skin == 0.0:
+            self.skin = 0.4 * float(self.r.min())
+        self._make_cells()
         if self.n and self.dt > 0.2 * self.smallest_contact_time():
             raise ValueError(f"the new particles' contact time {self.smallest_contact_time():.3g} s is "
                              f"too short for dt = {self.dt:.3g} s (allowed dt <= t_n / 5)")
+        self._build(prev)
         self._forces()
 
     def remove_outside(self):
@@ -155,16 +193,13 @@ class ParticleSystem:
         k = len(x)
         r = np.broadcast_to(np.asarray(r, float), (k,)).copy()
         m, inertia = self.mass_and_inertia(r)
-        slots = self.nidx.shape[1]
         zeros = np.zeros(k)
         extra = dict(x=x, y=np.broadcast_to(np.asarray(y, float), (k,)).copy(),
                      vx=np.broadcast_to(np.asarray(vx, float), (k,)).copy(),
                      vy=np.broadcast_to(np.asarray(vy, float), (k,)).copy(), w=zeros, r=r, m=m,
                      inertia=inertia,
                      pid=np.arange(self.next_id, self.next_id + k, dtype=np.int64),
-                     birth=np.full(k, self.time), nidx=np.zeros((k, slots), np.int64),
-                     nkey=np.full((k, slots), engine.EMPTY, np.int64), nxi=np.zeros((k, slots, 2)),
-                     ngam=np.zeros((k, slots, 2)), nn=np.zeros(k, np.int64), x_ref=zeros, y_ref=zeros,
+                     birth=np.full(k, self.time), x_ref=zeros, y_ref=zeros,
                      fx=zeros, fy=zeros, tq=zeros, pvx=zeros, pvy=zeros, pw_=zeros,
                      nxt=np.zeros(k, np.int64))
         self.next_id += k
@@ -173,8 +208,11 @@ class ParticleSystem:
     def state(self) -> dict:
         """Everything needed to continue bit for bit: the particle arrays with their lists and
         springs, the step count, the next id and the outflow log (walls follow from the time)."""
+        c = int(self.start[self.n])
         st = {name: getattr(self, name).copy() for name in self.PER_PARTICLE}
-        st.update(steps=np.int64(self.steps), next_id=np.int64(self.next_id), builds=np.int64(self.builds),
+        st.update({name: getattr(self, name)[:c].copy() for name in self.LISTS})
+        st.update(start=self.start[:self.n + 1].copy(), steps=np.int64(self.steps), next_id=np.int64(self.next_id),
+                  builds=np.int64(self.builds), skin=np.float64(self.skin),
                   outflow=np.array(self.outflow, float).reshape(-1, 4), walls_ref=self.walls_ref.copy())
         return st
 
@@ -183,12 +221,17 @@ class ParticleSystem:
         for name in self.PER_PARTICLE:
             setattr(self, name, np.array(st[name]))
         self.n = len(self.x)
+        c = len(st["nidx"])
+        self._allocate_lists(max(2 * c, 4 * self.n + 64))
+        self.start[:] = st["start"]
+        for name in self.LISTS:
+            getattr(self, name)[:c] = st[name]
         self.steps, self.next_id, self.builds = int(st["steps"]), int(st["next_id"]), int(st["builds"])
+        self.skin = float(st["skin"])
         self.outflow = [(int(i), b, t, m) for i, b, t, m in np.asarray(st["outflow"]).reshape(-1, 4)]
         place_walls(self.time, self.wall_base, self.wall_law, self.wall_par, self.walls)
         self.walls_ref = np.array(st["walls_ref"])
-        if self.n and 2.0 * float(self.r.max()) + self.skin > self.cell:
-            self.cell, self.ncx, self.ncy, self.head = engine.make_cells(*self.box, float(self.r.max()), self.skin)
+        self._make_cells()
 
     def smallest_contact_time(self):
         """The shortest t_n (Eq. 4-13) of any pair: the two lightest particles, or the lightest on a wall."""
@@ -199,35 +242,38 @@ class ParticleSystem:
         return min(pair, self.pw.contact_time(m[0]))
 
     def _forces(self):
-        self._check(engine.rebuild(self.n, self.x, self.y, self.r, self.m, self.pid, self.head, self.nxt,
-                                   self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls,
-                                   self.mat, self.skin, self.nidx, self.nkey, self.nxi, self.ngam, self.nn,
-                                   self.tmp_idx, self.tmp_key, self.tmp_xi, self.x_ref, self.y_ref,
-                                   self.walls_ref))
-        engine.forces_serial(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.nidx,
-                             self.nxi, self.ngam, self.nn, self.walls, self.mat, 0.0, self.fx, self.fy,
-                             self.tq)
+        """The forces at the present state, without advancing the springs (dt = 0)."""
+        engine.forces_serial(self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.start, self.nidx,
+                             self.nxi, self.ngam, self.walls, self.mat, 0.0, self.fx, self.fy, self.tq)
         engine.fluid_forces(self.n, self.r, self.m, self.vx, self.vy, self.fluid, self.rho, self.gx,
                             self.gy, self.fx, self.fy)
 
-    def _check(self, status):
-        if status == engine.TOO_MANY_NEIGHBOURS:
-            raise RuntimeError(f"a particle has more than {self.nidx.shape[1]} neighbours within "
-                               f"reach + skin at step {self.steps}: raise `slots`")
-        if status == engine.NONFINITE:
-            raise RuntimeError(f"non-finite velocity at step {self.steps}")
-
     def step(self, n_steps):
-        status, done, builds = engine.run_steps(
-            n_steps, self.steps, self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m, self.inertia,
-            self.pid, self.head, self.nxt, self.nidx, self.nkey, self.nxi, self.ngam, self.nn, self.tmp_idx,
-            self.tmp_key, self.tmp_xi, self.x_ref, self.y_ref, self.walls_ref, self.fx, self.fy, self.tq,
-            self.box[0], self.box[1], self.cell, self.ncx, self.ncy, self.walls, self.wall_base,
-            self.wall_law, self.wall_par, self.skin, self.mat,
-            self.gx, self.gy, self.dt, self.threads(), self.pvx, self.pvy, self.pw_, self.fluid, self.rho)
-        self.steps += done
-        self.builds += builds
-        self._check(status)
+        """Advance n_steps of dt (RuntimeError on a non-finite velocity)."""
+        threads = self.threads()
+        resume = False
+        while n_steps > 0:
+            room = len(self.nidx) if threads > 1 else 0          # a thread logs at most every entry
+            if self.logs[0].shape != (threads, room):
+                self.logs = (np.zeros((threads, room), np.int64), np.zeros((threads, room, 3)))
+            status, done, builds, need = engine.run_steps(
+                n_steps, self.steps, resume, self.n, self.x, self.y, self.vx, self.vy, self.w, self.r, self.m,
+                self.inertia, self.pid,
+                (self.head, self.nxt, self.box[0], self.box[1], self.cell, self.ncx, self.ncy),
+                (self.start, self.nidx, self.nkey, self.nxi, self.ngam), (self.old_start, self.old_key, self.old_xi),
+                np.arange(self.n), self.x_ref, self.y_ref, self.walls_ref, self.fx, self.fy, self.tq, self.logs,
+                self.walls, self.wall_base, self.wall_law, self.wall_par, self.skin, self.mat, self.gx, self.gy,
+                self.dt, self.pvx, self.pvy, self.pw_, self.fluid, self.rho)
+            self.steps += done
+            self.builds += builds
+            n_steps -= done
+            if status == engine.NONFINITE:
+                raise RuntimeError(f"non-finite velocity at step {self.steps}")
+            if status == engine.OVERFLOW:             # enlarge the lists and finish the step
+                self._allocate_lists(2 * need, keep_saved=True)
+                self.start[:] = 0
+                self._build(np.arange(self.n))
+                resume = True
 
     def threads(self):
         """Threads for the force loop: numba's thread count in parallel mode, else 1 (serial)."""
@@ -243,8 +289,7 @@ class ParticleSystem:
 
     def elastic_energy(self):
         """Energy [J] stored in the normal springs, 1/2 k_n delta^2 over every contact (pairs by
-        brute force: for checks on small systems) and in the tangential springs, 1/2 k_t xi^2 (each
-        pair's spring is held by both particles: counted once)."""
+        brute force: for checks on small systems) and in the tangential springs, 1/2 k_t xi^2."""
         dx = self.x[:, None] - self.x[None, :]
         dy = self.y[:, None] - self.y[None, :]
         delta = (self.r[:, None] + self.r[None, :]) - np.hypot(dx, dy)
@@ -258,8 +303,8 @@ class ParticleSystem:
             else:
                 gap = self.r + bx - np.hypot(self.x - ax, self.y - ay)
             e += 0.5 * self.pw.k_n * np.sum(np.clip(gap, 0.0, None) ** 2)
-        pair = self.nkey >= 0
-        wall = (self.nkey < 0) & (self.nkey != engine.EMPTY)
-        xi = self.nxi[:, :, 0]
-        e += 0.25 * self.pp.k_t * np.sum(xi[pair] ** 2) + 0.5 * self.pw.k_t * np.sum(xi[wall] ** 2)
+        c = self.start[self.n]
+        pair = self.nkey[:c] >= 0
+        xi = self.nxi[:c, 0]
+        e += 0.5 * self.pp.k_t * np.sum(xi[pair] ** 2) + 0.5 * self.pw.k_t * np.sum(xi[~pair] ** 2)
         return float(e)

@@ -125,31 +125,41 @@ def place_walls(t, base, law, par, state):
         state[k, PX], state[k, PY] = px + dx, py + dy
 
 
-@njit(cache=True, inline="always")
-def wall_gap(i, k, x, y, r, walls):
-    """(overlap, n_x, n_y, contact x, contact y) of particle i with wall k (overlap < 0: a gap);
-    n points from the wall to the particle; the contact point is on the wall's surface."""
-    if walls[k, KIND] == SEGMENT:
-        ax, ay = walls[k, AX], walls[k, AY]
-        ex, ey = walls[k, BX] - ax, walls[k, BY] - ay
-        u = min(max(((x[i] - ax) * ex + (y[i] - ay) * ey) / (ex * ex + ey * ey), 0.0), 1.0)
+@njit(cache=True)
+def wall_gap(px, py, pr, wall):
+    """(overlap, n_x, n_y, contact x, contact y) of a particle at (px, py) of radius pr [m] with
+    the wall in state row `wall` (overlap < 0: a gap); n points from the wall to the particle; the
+    contact point is on the wall's surface. (The row is a tuple of floats: no array crosses the
+    call, so a compiled caller pays no reference counting per contact.)"""
+    if wall[KIND] == SEGMENT:
+        ax, ay = wall[AX], wall[AY]
+        ex, ey = wall[BX] - ax, wall[BY] - ay
+        u = min(max(((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey), 0.0), 1.0)
         cx, cy = ax + u * ex, ay + u * ey
-        dx, dy = x[i] - cx, y[i] - cy
+        dx, dy = px - cx, py - cy
         dist = math.sqrt(dx * dx + dy * dy)
         if dist <= 0.0:
-            return r[i], 0.0, 0.0, cx, cy
-        return r[i] - dist, dx / dist, dy / dist, cx, cy
-    dx, dy = x[i] - walls[k, AX], y[i] - walls[k, AY]
+            return pr, 0.0, 0.0, cx, cy
+        return pr - dist, dx / dist, dy / dist, cx, cy
+    dx, dy = px - wall[AX], py - wall[AY]
     dist = math.sqrt(dx * dx + dy * dy)
-    radius = walls[k, BX]
+    radius = wall[BX]
     if dist <= 0.0:
-        return r[i] + radius, 0.0, 0.0, walls[k, AX], walls[k, AY]
+        return pr + radius, 0.0, 0.0, wall[AX], wall[AY]
     nx, ny = dx / dist, dy / dist
-    return r[i] + radius - dist, nx, ny, walls[k, AX] + radius * nx, walls[k, AY] + radius * ny
+    return pr + radius - dist, nx, ny, wall[AX] + radius * nx, wall[AY] + radius * ny
 
 
-@njit(cache=True, inline="always")
-def wall_velocity(k, cx, cy, walls):
-    """Velocity [m/s] of wall k at the point (cx, cy): translation plus omega z x (c - pivot)."""
-    om = walls[k, OMEGA]
-    return walls[k, VX] - om * (cy - walls[k, PY]), walls[k, VY] + om * (cx - walls[k, PX])
+@njit(cache=True)
+def wall_velocity(cx, cy, wall):
+    """Velocity [m/s] of the wall in state row `wall` at the point (cx, cy): translation plus
+    omega z x (c - pivot)."""
+    om = wall[OMEGA]
+    return wall[VX] - om * (cy - wall[PY]), wall[VY] + om * (cx - wall[PX])
+
+
+@njit(cache=True)
+def wall_row(walls, k):
+    """Row k of the wall state as a tuple (see `wall_gap`)."""
+    return (walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3], walls[k, 4], walls[k, 5], walls[k, 6],
+            walls[k, 7], walls[k, 8], walls[k, 9])

@@ -70,13 +70,29 @@ def test_empty_domain_runs_with_a_given_step_and_refuses_to_guess_one():
         ParticleSystem([], [], 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.2, 0.4), walls=WALLS)
 
 
-def test_too_many_neighbours_stops_with_a_clear_message():
-    """A 0.3 m sphere among 1 mm ones needs far more list entries than the default."""
-    mat = Material(1000.0, 0.3, 0.5)
-    g = np.arange(40) * 0.0021
-    x, y = np.meshgrid(g + 0.01, g + 0.3005)
-    xs = np.append(x.ravel(), 0.05)
-    ys = np.append(y.ravel(), 0.0)
-    rs = np.append(np.full(x.size, 0.001), 0.3)
-    with pytest.raises(RuntimeError, match="raise `slots`"):
-        ParticleSystem(xs, ys, rs, 700.0, pp=mat, pw=mat, box=(-0.5, -0.5, 0.5, 0.8), walls=[])
+def test_a_03_m_sphere_among_1_mm_ones_keeps_every_contact_and_loses_energy():
+    """1,500 spheres of 1 mm radius in ten layers over the top of a 0.3 m one that sits on a floor
+    (the inner layer 0.1 mm off it): the big sphere owns
+    its many small partners in its own list (a fixed number of entries per particle could not hold
+    them), nothing passes through it, and the damped system only loses energy."""
+    mat = Material(1e5, 0.3, 0.5)
+    rows = []
+    for layer in range(10):
+        rad = 0.3011 + 0.0021 * layer
+        angle = np.pi / 3 + np.arange(150) * 0.0021 / rad
+        rows.append((rad * np.cos(angle), rad * np.sin(angle)))
+    xs = np.append(np.concatenate([a for a, _ in rows]), 0.0)
+    ys = np.append(np.concatenate([b for _, b in rows]), 0.0)
+    rs = np.append(np.full(len(xs) - 1, 0.001), 0.3)
+    floor = [(-0.5, -0.3, 0.5, -0.3, 0.0, 0.0)]
+    s = ParticleSystem(xs, ys, rs, 700.0, pp=mat, pw=mat, box=(-0.5, -0.5, 0.5, 0.8), walls=floor)
+    e0 = s.total_energy()
+    s.step(3000)
+    big = s.n - 1
+    owned = s.nidx[s.start[big]:s.start[big + 1]]
+    assert (owned >= 0).sum() >= 150
+    assert np.isfinite(s.vx).all()
+    gap = np.hypot(s.x[:-1] - s.x[big], s.y[:-1] - s.y[big]) - 0.3
+    assert gap.min() > 0.0005                            # overlaps stay below half a small radius
+    assert s.total_energy() < e0
+
