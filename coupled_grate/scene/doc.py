@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import typing
 
+from .load import _tables
 from .schema import REQUIRED, Scene
 
 HEADER = """# Scene files
@@ -29,6 +30,8 @@ def _range(meta) -> str:
 
 
 def _default(f) -> str:
+    if isinstance(f.default, bool):
+        return f"`{str(f.default).lower()}`"
     if f.default is not REQUIRED:
         return f"`{f.default!r}`".replace("'", '"')
     if f.default_factory is not REQUIRED:
@@ -36,23 +39,27 @@ def _default(f) -> str:
     return "**required**"
 
 
-def _table(cls, name, out):
+def _table(cls, name, out, variant=""):
     hints = typing.get_type_hints(cls)
     rows, subs = [], []
     for f in dataclasses.fields(cls):
         t = hints[f.name]
-        if dataclasses.is_dataclass(t):
-            subs.append((t, f"{name}.{f.name}" if name else f.name))
+        tables = _tables(t)
+        for sub in tables:
+            model = dataclasses.fields(sub)[0]
+            tag = f" (model = \"{model.default}\")" if len(tables) > 1 else ""
+            subs.append((sub, f"{name}.{f.name}" if name else f.name, tag))
+        if tables:
             continue
         m = f.metadata
         rows.append(f"| `{f.name}` | {t.__name__} | {m.get('unit', '')} | {_default(f)} | "
                     f"{_range(m)} | {m.get('doc', '')} |")
     if rows:
-        out.append(f"\n## [{name}]\n\n{cls.__doc__.splitlines()[0]}\n")
+        out.append(f"\n## [{name}]{variant}\n\n{cls.__doc__.splitlines()[0]}\n")
         out.append("| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|")
         out.extend(rows)
-    for t, sub in subs:
-        _table(t, sub, out)
+    for t, sub, tag in subs:
+        _table(t, sub, out, tag or variant)
 
 
 def render() -> str:

@@ -12,6 +12,7 @@ import dataclasses
 import difflib
 import math
 import tomllib
+import types
 import typing
 from importlib import resources
 from pathlib import Path
@@ -69,9 +70,31 @@ def _unit(meta) -> str:
 
 def _kind(ftype) -> str:
     """The TOML name of what a field of type `ftype` holds."""
-    if dataclasses.is_dataclass(ftype):
+    if _tables(ftype):
         return "table"
-    return {float: "float", int: "int", str: "string", tuple: "array of numbers"}[ftype]
+    return {float: "float", int: "int", str: "string", bool: "boolean", tuple: "array of numbers"}[ftype]
+
+
+def _tables(ftype) -> list:
+    """The section classes a field may hold: [cls] for a table, several for a union chosen by its
+    `model` key, [] for a value. (`X | None` is an optional table.)"""
+    if dataclasses.is_dataclass(ftype):
+        return [ftype]
+    if typing.get_origin(ftype) in (typing.Union, types.UnionType):
+        return [t for t in typing.get_args(ftype) if dataclasses.is_dataclass(t)]
+    return []
+
+
+def _pick(classes, table: dict, key: str):
+    """The class of a union whose `model` default is the table's `model` (default: the first)."""
+    if len(classes) == 1:
+        return classes[0]
+    models = {dataclasses.fields(c)[0].default: c for c in classes}
+    model = table.get("model", next(iter(models)))
+    if model not in models:
+        allowed = ", ".join(repr(m) for m in models)
+        raise _Invalid(_join(key, "model"), f"= {model!r} is not one of {allowed}")
+    return models[model]
 
 
 def _describe(f: dataclasses.Field, ftype) -> str:
@@ -142,12 +165,17 @@ def _array(value, key: str, meta):
 
 def _value(f: dataclasses.Field, ftype, value, key: str):
     """The file's `value` for field `f` converted to the field's type, or _Invalid."""
-    if dataclasses.is_dataclass(ftype):
+    tables = _tables(ftype)
+    if tables:
         if not isinstance(value, dict):
             raise _Invalid(key, f"must be a table [{key}], got {_got(value)}")
-        return _build(ftype, value, key)
+        return _build(_pick(tables, value, key), value, key)
     if isinstance(value, dict):
         raise _Invalid(key, f"must be a value ({_describe(f, ftype)}), got a table")
+    if ftype is bool:
+        if not isinstance(value, bool):
+            raise _Invalid(key, f"must be true or false, got {_got(value)}")
+        return value
     if ftype in (float, int):
         what = f"{_kind(ftype)}, {_unit(f.metadata)}" if _unit(f.metadata) else _kind(ftype)
         return _number(value, key, f.metadata, ftype, what)
@@ -194,8 +222,8 @@ def _build(cls, table: dict, prefix: str = ""):
         key = _join(prefix, name)
         if name in table:
             kwargs[name] = _value(f, types[name], table[name], key)
-        elif _required(f) and dataclasses.is_dataclass(types[name]):
-            raise _Invalid(key, f"missing required table [{key}] ({_doc_line(types[name])})")
+        elif _required(f) and _tables(types[name]):
+            raise _Invalid(key, f"missing required table [{key}] ({_doc_line(_tables(types[name])[0])})")
         elif _required(f):
             raise _Invalid(key, f"missing required key {key!r} ({_describe(f, types[name])})")
     return cls(**kwargs)

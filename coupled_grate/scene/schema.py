@@ -14,6 +14,7 @@ import math
 from dataclasses import MISSING, dataclass, field
 
 REQUIRED = MISSING
+MATERIAL_SETS = ("custom", "dissertation_wood")   # 'custom' and the sets of bed/dem/materials.py (tested)
 
 
 def param(default=REQUIRED, *, unit: str = "", lo=None, hi=None, lo_open=False, hi_open=False,
@@ -30,15 +31,96 @@ def section(cls):
     return field(default_factory=cls, metadata=dict(doc=cls.__doc__.splitlines()[0]))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class TimeSection:
     """Time stepping and the stop criterion."""
-    dt: float = param(unit="s", lo=0.0, hi=1.0, lo_open=True, doc="time step of the bed model")
+    dt: float = param(0.0, unit="s", lo=0.0, hi=1.0,
+                      doc="time step of the bed model (DEM: 0 = bed.dt_safety times the shortest contact time)")
     end: float = param(unit="s", lo=0.0, hi=1e7, lo_open=True, doc="simulated time at which the run stops")
 
     def check(self):
         if self.end < self.dt:
             yield "time.end", f"= {self.end} is shorter than one step (time.dt = {self.dt})"
+
+
+@dataclass(frozen=True, kw_only=True)
+class ContactSection:
+    """Contact law of one kind of pair (dissertation Eq. 4-4 to 4-13; Table 4-3)."""
+    stiffness: float = param(unit="N/m", lo=0.0, hi=1e12, lo_open=True, doc="normal spring k_n (Eq. 4-6)")
+    restitution: float = param(unit="-", lo=0.0, hi=1.0, lo_open=True,
+                               doc="normal restitution e_n; each pair's damping follows from it and the pair's mass (Eq. 4-12)")
+    friction: float = param(unit="-", lo=0.0, hi=10.0, doc="Coulomb coefficient mu (Eq. 4-9)")
+    tangential_ratio: float = param(2.0 / 7.0, unit="-", lo=0.0, hi=2.0,
+                                    doc="kappa of Eq. 4-10: k_t = kappa k_n / (1 + (ln e_n / pi)^2)")
+    tangential_stiffness: float = param(0.0, unit="N/m", lo=0.0, hi=1e12,
+                                        doc="k_t given directly (0: from tangential_ratio by Eq. 4-10)")
+    tangential_damping: float = param(0.0, unit="-", lo=0.0, hi=10.0,
+                                      doc="tangential dashpot as a fraction of the pair's normal one")
+    rolling_friction: float = param(0.0, unit="-", lo=0.0, hi=1.0,
+                                    doc="rolling resistance mu_r (elastic-plastic spring; 0: none)")
+
+
+@dataclass(frozen=True, kw_only=True)
+class DemParticlesSection:
+    """The DEM particles: density, size distribution, shape."""
+    density: float = param(unit="kg/m3", lo=1.0, hi=20000.0, doc="particle density")
+    diameters: tuple = param(unit="m", doc="diameters of the size classes")
+    fractions: tuple = param(unit="-", doc="share of each size class (by fraction_basis)")
+    fraction_basis: str = param("number", choices=("number", "mass"), doc="what the fractions count")
+    shape: str = param("sphere", choices=("sphere", "disc"),
+                       doc="mass and inertia of spheres moving in the plane, or of discs")
+    thickness: float = param(0.0, unit="m", lo=0.0, doc="disc thickness (shape = 'disc')")
+
+    def check(self, prefix="bed.particles"):
+        if not self.diameters or len(self.fractions) != len(self.diameters):
+            yield f"{prefix}.fractions", (f"has {len(self.fractions)} values for {len(self.diameters)} "
+                                          "diameters: give one per diameter")
+        elif min(self.diameters) <= 0.0 or min(self.fractions) < 0.0 or sum(self.fractions) <= 0.0:
+            yield f"{prefix}.diameters", "diameters must be > 0 and fractions >= 0, not all zero"
+        if self.shape == "disc" and self.thickness <= 0.0:
+            yield f"{prefix}.thickness", "= 0: discs need a thickness > 0"
+
+
+@dataclass(frozen=True, kw_only=True)
+class ContainerSection:
+    """The DEM domain: a box with a floor and side walls (grates come as walls of their own)."""
+    length: float = param(unit="m", lo=0.0, hi=100.0, lo_open=True, doc="inner width of the box (x)")
+    height: float = param(unit="m", lo=0.0, hi=100.0, lo_open=True,
+                          doc="height of the domain (y); a particle above it or outside the box leaves")
+    walls: str = param("closed", choices=("closed", "floor", "none"),
+                       doc="floor and both sides, the floor only (particles leave over the sides), or no walls")
+
+
+@dataclass(frozen=True)
+class LatticeSection:
+    """The DEM bed at t = 0: empty, or particles on a jittered square lattice."""
+    shape: str = param("empty", choices=("empty", "lattice"), doc="initial particles")
+    columns: int = param(1, lo=1, hi=100000, doc="lattice columns")
+    rows: int = param(1, lo=1, hi=100000, doc="lattice rows")
+    spacing: float = param(0.01, unit="m", lo=0.0, lo_open=True, doc="lattice spacing")
+    origin: tuple = param([0.0, 0.0], unit="m", doc="centre of the first particle (x, y)")
+    jitter: float = param(0.0, unit="m", lo=0.0, doc="uniform random offset of each centre, up to this in x and y")
+    seed: int = param(0, lo=0, doc="random seed of sizes and offsets")
+
+
+@dataclass(frozen=True, kw_only=True)
+class FeederSection:
+    """A DEM feeder: particles of the size distribution inserted at a mass rate into a region."""
+    rate: float = param(0.0, unit="kg/s", lo=0.0, hi=1e4, doc="mass feed rate (0: none)")
+    region: tuple = param([0.0, 0.0, 0.0, 0.0], unit="m", doc="insertion region (x0, y0, x1, y1)")
+    speed: tuple = param([0.0, 0.0], unit="m/s", doc="velocity of the inserted particles (vx, vy)")
+    interval: float = param(0.01, unit="s", lo=0.0, lo_open=True, doc="time between insertions")
+    start: float = param(0.0, unit="s", lo=0.0, doc="feeding starts")
+    stop: float = param(1e30, unit="s", lo=0.0, doc="feeding stops")
+    seed: int = param(1, lo=0, doc="random seed of sizes and positions")
+
+
+@dataclass(frozen=True)
+class FluidSection:
+    """A surrounding fluid: buoyancy and drag on every particle (dissertation section 4.1)."""
+    density: float = param(0.0, unit="kg/m3", lo=0.0, hi=20000.0, doc="fluid density (0: none)")
+    velocity: tuple = param([0.0, 0.0], unit="m/s", doc="fluid velocity (u, v)")
+    drag_coefficient: float = param(0.44, unit="-", lo=0.0, hi=100.0, doc="C_D of F = 1/2 rho C_D pi r^2 |u - v| (u - v)")
 
 
 @dataclass(frozen=True)
@@ -156,6 +238,49 @@ class ContinuumBedSection:
     initial: InitialBedSection = section(InitialBedSection)
 
 
+@dataclass(frozen=True, kw_only=True)
+class DemBedSection:
+    """The soft-sphere DEM bed of the dissertation (section 4.1): particles, contacts, walls."""
+    model: str = param("dem", choices=("dem",), doc="bed model")
+    material: str = param("custom", choices=MATERIAL_SETS,
+                          doc="a named material set (particles and contacts), or 'custom' (give the three tables)")
+    particles: DemParticlesSection | None = param(None, doc="[bed.particles]")
+    particle_particle: ContactSection | None = param(None, doc="[bed.particle_particle]")
+    particle_wall: ContactSection | None = param(None, doc="[bed.particle_wall]")
+    container: ContainerSection = param(doc="[bed.container]")
+    dt_safety: float = param(0.02, unit="-", lo=0.0, hi=0.2, lo_open=True,
+                             doc="dt as a fraction of the shortest contact time t_n (Eq. 4-13) when time.dt = 0")
+    skin: float = param(0.0, unit="m", lo=0.0, doc="neighbour-list skin (0: 0.4 of the smallest radius)")
+    parallel: bool = param(False, doc="threaded force loop (repeatable for a given thread count; serial mode is bit for bit)")
+    gravity: tuple = param([0.0, -9.81], unit="m/s2", doc="gravity (gx, gy)")
+    initial: LatticeSection = section(LatticeSection)
+    feeder: FeederSection = section(FeederSection)
+    fluid: FluidSection = section(FluidSection)
+
+    NAMED = ("particles", "particle_particle", "particle_wall")
+
+    def check(self):
+        for name in self.NAMED:
+            given = getattr(self, name) is not None
+            if self.material == "custom" and not given:
+                yield f"bed.{name}", f"missing required table [bed.{name}] (bed.material = 'custom')"
+            elif self.material != "custom" and given:
+                yield f"bed.{name}", (f"given with bed.material = {self.material!r}, which sets it: remove "
+                                      "the table, or set bed.material = 'custom'")
+        if self.particles is not None:
+            yield from self.particles.check()
+        f, c = self.feeder, self.container
+        if f.rate > 0.0:
+            x0, y0, x1, y1 = (f.region + (0.0,) * 4)[:4]
+            if len(f.region) != 4 or not (0.0 <= x0 < x1 <= c.length and 0.0 <= y0 < y1 <= c.height):
+                yield "bed.feeder.region", (f"= {list(f.region)}: the feed region (x0, y0, x1, y1) must lie "
+                                            f"inside the domain 0..{c.length} x 0..{c.height} m")
+            if f.stop <= f.start:
+                yield "bed.feeder.stop", f"= {f.stop} must be later than bed.feeder.start = {f.start}"
+        if len(self.gravity) != 2:
+            yield "bed.gravity", f"must have 2 components (gx, gy), got {len(self.gravity)}"
+
+
 @dataclass(frozen=True)
 class SceneSection:
     """What the scene is."""
@@ -168,15 +293,32 @@ class Scene:
     """A whole scene; built into objects by `scene.build`."""
     scene: SceneSection
     time: TimeSection
-    grate: GrateSection
-    pellets: PelletSection
-    bed: ContinuumBedSection
+    bed: ContinuumBedSection | DemBedSection
+    grate: GrateSection | None = None
+    pellets: PelletSection | None = None
     output: OutputSection = section(OutputSection)
     feed: FeedSection = section(FeedSection)
     overbed: OverbedSection = section(OverbedSection)
 
     def check(self):
         """Cross-section consistency: (key path, message) pairs, empty if consistent."""
+        yield from self.time.check()
+        if self.output.interval < self.time.dt:
+            yield "output.interval", f"= {self.output.interval} is shorter than time.dt = {self.time.dt}"
+        if isinstance(self.bed, DemBedSection):
+            yield from self.bed.check()
+            yield from dem_time_step_check(self)
+            return
+        for name in ("grate", "pellets"):
+            if getattr(self, name) is None:
+                yield name, f"missing required table [{name}] (bed.model = 'continuum')"
+                return
+        if self.time.dt <= 0.0:
+            yield "time.dt", "= 0 (or missing): the continuum bed needs a time step time.dt > 0"
+            return
+        yield from self._check_continuum()
+
+    def _check_continuum(self):
         g, b, f, ini = self.grate, self.bed, self.feed, self.bed.initial
         dx = g.length / b.nx
         if ini.shape != "empty" and not 0.0 < ini.length <= g.length:
@@ -208,7 +350,16 @@ class Scene:
         if v.law != "none" and self.time.dt > 1.0 / (8.0 * v.frequency):
             yield "time.dt", (f"= {self.time.dt} resolves the vibration at {v.frequency} rps with fewer than "
                               f"8 steps per revolution: allowed dt <= {1.0 / (8.0 * v.frequency):.4g}")
-        if self.output.interval < self.time.dt:
-            yield "output.interval", f"= {self.output.interval} is shorter than time.dt = {self.time.dt}"
-        for sub in (self.time, g.vibration, self.pellets, self.overbed):
+        for sub in (g.vibration, self.pellets, self.overbed):
             yield from sub.check()
+
+
+def dem_time_step_check(scene):
+    """time.dt of a DEM scene against the stability limit t_n / 5 of its stiffest, lightest pair."""
+    from ..bed.dem.materials import resolve, shortest_contact_time
+    if scene.time.dt <= 0.0:
+        return
+    t_n = shortest_contact_time(*resolve(scene.bed))
+    if scene.time.dt > 0.2 * t_n:
+        yield "time.dt", (f"= {scene.time.dt:.3g} s exceeds the stability limit of the contacts: allowed "
+                          f"dt <= t_n / 5 = {0.2 * t_n:.3g} s (Eq. 4-13; 0 picks bed.dt_safety x t_n)")

@@ -14,10 +14,12 @@ import math
 from numba import njit
 
 
-@njit(cache=True)
-def contact_time(k_n, gamma_n, m_eff):
-    """t_n [s] of Eq. 4-13: pi / sqrt(k_n / m_eff - (gamma_n / (2 m_eff))^2)."""
-    return math.pi / math.sqrt(k_n / m_eff - (gamma_n / (2.0 * m_eff)) ** 2)
+def contact_time(k_n, e_n, m_eff):
+    """t_n [s] of Eq. 4-13, pi / sqrt(k_n / m_eff - (gamma_n / 2 m_eff)^2), with the damping of
+    Eq. 4-12 (gamma_n = C sqrt(m_eff), `damping_coefficient`): pi sqrt(m_eff (1 + c^2) / k_n),
+    c = -ln(e_n) / pi."""
+    c = -math.log(e_n) / math.pi
+    return math.pi * math.sqrt(m_eff * (1.0 + c * c) / k_n)
 
 
 @njit(cache=True)

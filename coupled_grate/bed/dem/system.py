@@ -34,7 +34,7 @@ class Material:
 
     def contact_time(self, m_eff):
         """t_n [s] of Eq. 4-13 for a pair of effective mass m_eff [kg]."""
-        return contact_time(self.k_n, self.damp * math.sqrt(m_eff), m_eff)
+        return contact_time(self.k_n, self.e_n, m_eff)
 
 
 class ParticleSystem:
@@ -42,12 +42,14 @@ class ParticleSystem:
     steps of dt; `insert` / `remove_outside` change the particles between calls."""
 
     def __init__(self, x, y, r, rho, *, pp: Material, pw: Material, box, walls=(), gravity=(0.0, -9.81),
-                 dt=None, safety=0.02, skin=None, parallel=False, shape="sphere", thickness=None, fluid=None):
+                 dt=None, safety=0.02, skin=None, parallel=False, shape="sphere", thickness=None, fluid=None,
+                 capacity=None):
         """x, y [m]: centres; r [m]: radii; rho [kg/m3]; pp, pw: particle-particle and particle-wall
         materials; box (x0, y0, x1, y1) [m]; walls: `Wall`s, or rows (x0, y0, x1, y1, vx, vy) of
         translating segments; dt [s] (default `safety` times the shortest contact time); skin [m] of
         the lists (default 0.4 of the smallest radius); fluid: optional (rho_f [kg/m3], u_f, v_f
-        [m/s], C_D) for buoyancy and drag (engine.fluid_forces)."""
+        [m/s], C_D) for buoyancy and drag (engine.fluid_forces); capacity: list entries to start with
+        (default 4 per particle; the lists grow as needed)."""
         n = len(x)
         self.n = n
         self.x, self.y = np.array(x, float), np.array(y, float)
@@ -66,7 +68,7 @@ class ParticleSystem:
         self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
         self.pvx, self.pvy, self.pw_ = np.zeros(n), np.zeros(n), np.zeros(n)   # predicted velocities
         self.nxt = np.zeros(n, np.int64)
-        self._allocate_lists(4 * n + 64)
+        self._allocate_lists(4 * n + 64 if capacity is None else int(capacity))
         self.mat = np.array([pp.row(), pw.row()])
         self.pp, self.pw = pp, pw
         walls = [w if isinstance(w, Wall) else Wall.segment(tuple(w[:2]), tuple(w[2:4]), "translate",
