@@ -31,8 +31,14 @@ def _cmd_check(args):
     from .scene.load import resolve_scene
     loaded = resolve_scene(args.scene)
     s = loaded.scene
-    print(f"{loaded.path}: ok: scene '{s.scene.name}', {s.bed.model} bed {s.bed.nx} x {s.bed.ny}, "
-          f"dt {s.time.dt} s to {s.time.end} s")
+    if s.bed.model == "dem":
+        from .bed.dem.materials import resolve, shortest_contact_time
+        t_n = shortest_contact_time(*resolve(s.bed))
+        dt = s.time.dt or s.bed.dt_safety * t_n
+        bed = f"dem bed ({s.bed.material} material), shortest contact time {t_n:.3g} s, dt {dt:.3g} s"
+    else:
+        bed = f"{s.bed.model} bed {s.bed.nx} x {s.bed.ny}, dt {s.time.dt} s"
+    print(f"{loaded.path}: ok: scene '{s.scene.name}', {bed} to {s.time.end} s")
     return 0
 
 

@@ -63,6 +63,6 @@ def run_scene(scene_arg=None, *, out=None, restart=None, progress=True, command=
         writer.close()
     b = model.balance()
     print(f"{out}: t = {model.time:g} s, bed {b['bed']:.4g} kg, fed {b['fed']:.4g} kg, "
-          f"out {b['out_bed'] + b['out_particles']:.4g} kg, balance residual {b['residual']:.2e} kg; "
+          f"out {b['out']:.4g} kg, balance residual {b['residual']:.2e} kg; "
           f"checkpoint {checkpointer.path}")
     return 0

@@ -40,7 +40,13 @@ def load_checkpoint(path) -> tuple[dict, dict]:
             if attrs.get("format") != FORMAT:
                 raise InputError(f"{path}: not a coupled_grate checkpoint (format attribute "
                                  f"{attrs.get('format')!r}, expected {FORMAT!r})")
-            state = {k: np.array(f[k]) for k in f.keys()}
+            state = {}
+
+            def take(name, obj):
+                if isinstance(obj, h5py.Dataset):
+                    string = h5py.check_string_dtype(obj.dtype) is not None
+                    state[name] = obj.asstr()[()] if string else np.array(obj)
+            f.visititems(take)
     except (OSError, KeyError) as e:
         raise InputError(f"{path}: cannot read the checkpoint: {e}") from None
     return state, attrs

@@ -19,10 +19,23 @@ class Run:
     grid: dict
     grid_attrs: dict
     attrs: dict
+    particle_counts: np.ndarray | None = None
 
     def at(self, name: str, t: float):
         """The record of task `name` nearest to time t."""
         return self.tasks[name][int(np.argmin(np.abs(self.time - t)))]
+
+    @property
+    def has_particles(self) -> bool:
+        return self.particle_counts is not None
+
+    def particles(self, k: int) -> dict:
+        """The per-particle arrays of record k (DEM runs): position (n, 2), vx, vy, omega, radius,
+        id, birth; read from the file on demand."""
+        with h5py.File(self.path, "r") as f:
+            g = f["particles"]
+            a, n = int(g["start"][k]), int(g["count"][k])
+            return {name: ds[a:a + n] for name, ds in g.items() if name not in ("start", "count")}
 
 
 def read_run(path) -> Run:
@@ -31,8 +44,10 @@ def read_run(path) -> Run:
         with h5py.File(path, "r") as f:
             if "scales" not in f or "tasks" not in f:
                 raise InputError(f"{path}: not a coupled_grate run file (no /scales or /tasks)")
+            counts = f["particles/count"][:] if "particles" in f else None
             return Run(str(path), f["scales/time"][:], f["scales/iteration"][:],
                        {k: v[:] for k, v in f["tasks"].items()},
-                       {k: v[:] for k, v in f["grid"].items()}, dict(f["grid"].attrs), dict(f.attrs))
+                       {k: v[:] for k, v in f["grid"].items()}, dict(f["grid"].attrs), dict(f.attrs),
+                       counts)
     except OSError as e:
         raise InputError(f"{path}: cannot read the run file: {e}") from None

@@ -4,6 +4,11 @@ Layout (h5py): root attributes `scene` (the TOML text), `scene_path`, `version`,
 /grid holds the static discretisation (its attributes: geometry, dt, ...); each task dataset has its
 first dimension attached to /scales/time as an HDF5 dimension scale.
 
+A model with `particles()` (the DEM) also fills /particles: each per-particle array concatenated
+over the records, with /particles/start and /particles/count (one entry per record, on the time
+scale) telling which rows belong to a record; `<run>.xdmf` beside the run file describes them for
+ParaView (output/xdmf.py).
+
 Crash safety: records are appended to `<run>.h5.partial`; the run file itself only ever appears by
 `os.replace` of a complete copy (at each checkpoint, on failure, at the end), so a reader never sees
 half a file and a crash never leaves a corrupt one.
@@ -18,6 +23,7 @@ import h5py
 import numpy as np
 
 from ..core.diagnostics import InputError
+from .xdmf import write_particles_xdmf
 
 
 class RunFile:
@@ -28,6 +34,7 @@ class RunFile:
         InputError if the file cannot be written or belongs to another grid."""
         self.path = Path(path)
         self.work = self.path.with_name(self.path.name + ".partial")
+        self.xdmf = self.path.with_suffix(".xdmf")
         if self.path.is_dir() or not self.path.parent.is_dir():
             raise InputError(f"{self.path}: cannot write the run file here (no such folder, or a folder)")
         try:
@@ -72,9 +79,21 @@ class RunFile:
         self.h5.create_group("tasks")
 
     def _truncate_after(self, t):
-        n = int(np.searchsorted(self.h5["scales/time"][:], t + 1e-12, side="right"))
+        self._cut(int(np.searchsorted(self.h5["scales/time"][:], t + 1e-12, side="right")))
+
+    def _cut(self, n):
+        """Keep the first n records of every dataset (and of the particles their rows)."""
         for ds in list(self.h5["scales"].values()) + list(self.h5["tasks"].values()):
-            ds.resize(n, axis=0)
+            if ds.shape[0] > n:
+                ds.resize(n, axis=0)
+        if "particles" in self.h5:
+            g = self.h5["particles"]
+            for name in ("start", "count"):
+                g[name].resize(min(n, g[name].shape[0]), axis=0)
+            rows = int(g["start"][-1] + g["count"][-1]) if g["start"].shape[0] else 0
+            for name, ds in g.items():
+                if name not in ("start", "count") and ds.shape[0] > rows:
+                    ds.resize(rows, axis=0)
 
     def has_records(self) -> bool:
         return self.h5["scales/time"].shape[0] > 0
@@ -83,6 +102,8 @@ class RunFile:
         """Append the model's outputs at its current time (the tasks first, the time scales last, so
         that an interrupted record is cut off by `_consistent`)."""
         n = self.h5["scales/time"].shape[0]
+        if hasattr(model, "particles"):
+            self._record_particles(model.particles(), n)
         tasks = self.h5["tasks"]
         for name, value in model.outputs().items():
             value = np.asarray(value, dtype=float)
@@ -98,17 +119,36 @@ class RunFile:
             ds.resize(n + 1, axis=0)
             ds[n] = value
 
+    def _record_particles(self, arrays: dict, n: int) -> None:
+        """Append one record's per-particle arrays to /particles (rows first, start/count last)."""
+        g = self.h5.require_group("particles")
+        if "start" not in g:
+            for name in ("start", "count"):
+                g.create_dataset(name, shape=(0,), maxshape=(None,), dtype="i8").dims[0].attach_scale(
+                    self.h5["scales/time"])
+        rows = int(g["start"][n - 1] + g["count"][n - 1]) if n else 0
+        k = 0
+        for name, value in arrays.items():
+            value = np.asarray(value)
+            k = value.shape[0]
+            if name not in g:
+                g.create_dataset(name, shape=(0,) + value.shape[1:], maxshape=(None,) + value.shape[1:],
+                                 dtype=value.dtype, chunks=(4096,) + value.shape[1:])
+            g[name].resize(rows + k, axis=0)
+            g[name][rows:rows + k] = value
+        for name, value in (("start", rows), ("count", k)):
+            g[name].resize(n + 1, axis=0)
+            g[name][n] = value
+
     def _consistent(self):
         """Cut every dataset to the records that are complete (as many as /scales/time holds)."""
-        n = self.h5["scales/time"].shape[0]
-        for ds in list(self.h5["scales"].values()) + list(self.h5["tasks"].values()):
-            if ds.shape[0] > n:
-                ds.resize(n, axis=0)
+        self._cut(self.h5["scales/time"].shape[0])
 
     def publish(self) -> None:
         """Make the records written so far the run file, atomically."""
         self._consistent()
         self.h5.flush()
+        write_particles_xdmf(self.h5, self.path.name, self.xdmf)
         self.h5.close()
         tmp = self.path.with_name(self.path.name + ".tmp")
         shutil.copyfile(self.work, tmp)
@@ -118,5 +158,6 @@ class RunFile:
     def close(self) -> None:
         """Finish: the work file becomes the run file."""
         self._consistent()
+        write_particles_xdmf(self.h5, self.path.name, self.xdmf)
         self.h5.close()
         os.replace(self.work, self.path)

@@ -1,6 +1,6 @@
 """PNG figures of a run file: `plot_run(run_path, out_dir)` writes those that suit the run.
 
-Each figure family is a module (profiles, balance, velocity, fields); matplotlib is imported only
+Each figure family is a module (profiles, balance, velocity, fields; particles for DEM runs); matplotlib is imported only
 when a figure is drawn, on the Agg backend.
 """
 from __future__ import annotations
@@ -12,6 +12,9 @@ from .common import has_vibration
 
 def _figures(run):
     """(plot function, applies) in the order the figures are written."""
+    if run.has_particles:
+        from .particles import plot_dem_history, plot_particle_snapshots
+        return [(plot_particle_snapshots, True), (plot_dem_history, True)]
     from .balance import cycle_balance, plot_bed_mass, plot_inlet_outlet_per_cycle
     from .fields import plot_fill_final
     from .profiles import plot_surface_during_vibration, plot_surface_profiles

@@ -1,12 +1,15 @@
 """Scene -> objects, in one place: each constructor receives only its own typed sections."""
 from __future__ import annotations
 
-from .schema import Scene
+from .schema import DemBedSection, Scene
 
 
 def build_bed(scene: Scene):
-    """The bed model the scene names (only the continuum model so far)."""
-    from ..bed.continuum.model import ContinuumBed  # imported here: a scene loads only what it uses
+    """The bed model the scene names: the DEM or the continuum model."""
+    if isinstance(scene.bed, DemBedSection):
+        from ..bed.dem.model import DemBed  # imported here: a scene loads only what it uses
+        return DemBed(dt=scene.time.dt, bed=scene.bed)
+    from ..bed.continuum.model import ContinuumBed
     return ContinuumBed(dt=scene.time.dt, grate=scene.grate, bed=scene.bed, pellets=scene.pellets,
                         feed=scene.feed, overbed=scene.overbed)
 

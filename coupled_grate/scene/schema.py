@@ -279,6 +279,27 @@ class DemBedSection:
                 yield "bed.feeder.stop", f"= {f.stop} must be later than bed.feeder.start = {f.start}"
         if len(self.gravity) != 2:
             yield "bed.gravity", f"must have 2 components (gx, gy), got {len(self.gravity)}"
+        yield from self._check_lattice()
+
+    def _check_lattice(self):
+        """The initial lattice lies inside the box, and its particles cannot overlap."""
+        ini, c = self.initial, self.container
+        if ini.shape != "lattice":
+            return
+        from ..bed.dem.materials import resolve
+        particles = resolve(self)[0]
+        if particles is None or not particles.diameters or len(ini.origin) != 2:
+            return
+        d = max(particles.diameters)
+        if ini.spacing < d + 2.0 * ini.jitter:
+            yield "bed.initial.spacing", (f"= {ini.spacing} is less than the largest diameter {d} plus twice "
+                                          f"the jitter {ini.jitter}: lattice particles would overlap")
+        x0, y0 = ini.origin
+        x1, y1 = x0 + (ini.columns - 1) * ini.spacing, y0 + (ini.rows - 1) * ini.spacing
+        r = 0.5 * d + ini.jitter
+        if x0 - r < 0.0 or y0 - r < 0.0 or x1 + r > c.length or y1 + r > c.height:
+            yield "bed.initial.columns", (f"the lattice spans x {x0 - r:.4g}..{x1 + r:.4g} m, y {y0 - r:.4g}.."
+                                          f"{y1 + r:.4g} m: outside the domain 0..{c.length} x 0..{c.height} m")
 
 
 @dataclass(frozen=True)

@@ -127,8 +127,8 @@ class ContinuumBed:
         c = self.counters
         airborne = float(np.count_nonzero(self.pstate != FREE)) * self.m_particle
         bed = float(self.col_mass.sum())
-        return dict(initial=self.initial_mass, fed=c[0], bed=bed, out_bed=c[1], out_particles=c[2],
-                    airborne=airborne,
+        return dict(initial=self.initial_mass, fed=c[0], bed=bed, out=c[1] + c[2], out_bed=c[1],
+                    out_particles=c[2], airborne=airborne,
                     residual=self.initial_mass + c[0] - bed - c[1] - c[2] - airborne)
 
     def surface_height(self):

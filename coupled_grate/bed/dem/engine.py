@@ -38,7 +38,7 @@ from numba import njit, prange
 from .contact import pair_force, rolling_torque
 from .walls import AX, AY, BX, BY, OMEGA, place_walls, wall_gap, wall_row, wall_velocity
 
-OK, OVERFLOW, NONFINITE = 0, 1, 2
+OK, OVERFLOW, NONFINITE, TOO_DEEP = 0, 1, 2, 3
 # material rows: 0 particle-particle, 1 particle-wall; columns:
 K_N, DAMP, K_T, GAMMA_T, MU, MU_R = 0, 1, 2, 3, 4, 5
 
@@ -130,8 +130,11 @@ def _forces(lo, hi, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt, 
     """Add the contact forces and torques of the pairs owned by lo..hi-1 onto fx, fy, tq; the
     reaction on a partner outside lo..hi-1 goes to the log instead (log_j: its index, log_f: the
     force and torque), for the caller to add. A listed pair not in contact has its springs reset.
-    Returns the number of log records."""
+    Returns (the number of log records, the number of contacts too deep for a soft sphere: a pair
+    overlapping by more than the smaller radius, whose centre has reached the other surface, or a
+    wall contact by more than 0.9 of the radius, a particle about to pass through the wall)."""
     logged = 0
+    deep = 0
     kn_p, kt_p, gt_p, mu_p, mur_p = mat[0, K_N], mat[0, K_T], mat[0, GAMMA_T], mat[0, MU], mat[0, MU_R]
     kn_w, kt_w, gt_w, mu_w, mur_w = mat[1, K_N], mat[1, K_T], mat[1, GAMMA_T], mat[1, MU], mat[1, MU_R]
     for i in range(lo, hi):
@@ -153,6 +156,8 @@ def _forces(lo, hi, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt, 
                 nx_ = dx / dist
                 ny_ = dy / dist
                 delta = reach - dist
+                if delta > r[j]:                       # r_j <= r_i: the owner is the larger one
+                    deep += 1
                 arm_i = r[i] - 0.5 * delta             # lever arms to the contact point, the
                 arm_j = r[j] - 0.5 * delta             # middle of the overlap (conserves L)
                 f_n, f_t, nxi[e, 0] = pair_force(nx_, ny_, delta, vx[i] - vx[j], vy[i] - vy[j],
@@ -185,6 +190,8 @@ def _forces(lo, hi, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt, 
                     nxi[e, 0] = 0.0
                     nxi[e, 1] = 0.0
                     continue
+                if delta > 0.9 * r[i]:                 # the centre at a tenth of a radius from the
+                    deep += 1                          # wall: about to pass through it
                 wvx, wvy = wall_velocity(cx, cy, wall)
                 f_n, f_t, nxi[e, 0] = pair_force(nx_, ny_, delta, vx[i] - wvx, vy[i] - wvy, r[i] * w[i],
                                                  ngam[e, 0], nxi[e, 0], kn_w, kt_w, gt_w, mu_w, dt)
@@ -198,42 +205,46 @@ def _forces(lo, hi, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt, 
         fx[i] += f_x
         fy[i] += f_y
         tq[i] += t_z
-    return logged
+    return logged, deep
 
 
 @njit(cache=True)
 def forces_serial(n, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt, fx, fy, tq):
-    """Contact forces and torques [N, N m] on every particle, summed in one fixed order."""
+    """Contact forces and torques [N, N m] on every particle, summed in one fixed order; returns
+    the number of contacts deeper than the smaller radius."""
     fx[:n] = 0.0
     fy[:n] = 0.0
     tq[:n] = 0.0
     no_log = np.zeros(0, np.int64)
-    _forces(0, n, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt, fx, fy, tq, no_log,
-            np.zeros((0, 3)))
+    return _forces(0, n, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt, fx, fy, tq, no_log,
+                   np.zeros((0, 3)))[1]
 
 
 @njit(cache=True, parallel=True)
 def forces_parallel(n, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt, fx, fy, tq, log_j, log_f):
     """The same on log_j.shape[0] threads: thread b takes the owners of the b-th share of the
     entries and sums straight into their rows; reactions on the other threads' particles go to its
-    log (room for every entry), added afterwards thread by thread, record by record."""
+    log (room for every entry), added afterwards thread by thread, record by record. Returns the
+    number of contacts deeper than the smaller radius."""
     blocks = log_j.shape[0]
     total = start[n]
     logged = np.zeros(blocks, np.int64)
+    deep = np.zeros(blocks, np.int64)
     for b in prange(blocks):
         lo = np.searchsorted(start[:n + 1], b * total // blocks) if b > 0 else 0
         hi = np.searchsorted(start[:n + 1], (b + 1) * total // blocks) if b < blocks - 1 else n
         fx[lo:hi] = 0.0
         fy[lo:hi] = 0.0
         tq[lo:hi] = 0.0
-        logged[b] = _forces(lo, hi, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt, fx, fy, tq,
-                            log_j[b], log_f[b])
+        logged[b], deep[b] = _forces(lo, hi, x, y, vx, vy, w, r, start, nidx, nxi, ngam, walls, mat, dt,
+                                     fx, fy, tq, log_j[b], log_f[b])
     for b in range(blocks):
         for k in range(logged[b]):
             j = log_j[b, k]
             fx[j] += log_f[b, k, 0]
             fy[j] += log_f[b, k, 1]
             tq[j] += log_f[b, k, 2]
+    return deep.sum()
 
 
 @njit(cache=True)
@@ -357,7 +368,8 @@ def run_steps(n_steps, step0, resume, n, x, y, vx, vy, w, r, m, inertia, pid, ce
     y0, size, ncx, ncy); lists = (start, nidx, nkey, nxi, ngam); old = (old_start, old_key,
     old_xi); logs = (log_j, log_f): one row per thread, more than one row for the parallel passes.
     resume: the first step's drift and list build are already done (after an OVERFLOW). Returns
-    (status, steps completed, list builds, entries needed)."""
+    (status, steps completed, list builds, entries needed or deep contacts). TOO_DEEP stops the
+    run mid-step: a contact deeper than its smaller radius is beyond what the model represents."""
     head, nxt, x0, y0, size, ncx, ncy = cells
     start, nidx, nkey, nxi, ngam = lists
     old_start, old_key, old_xi = old
@@ -388,10 +400,13 @@ def run_steps(n_steps, step0, resume, n, x, y, vx, vy, w, r, m, inertia, pid, ce
                 if status != OK:
                     return status, step, builds, need
         if parallel:
-            forces_parallel(n, x, y, pvx, pvy, pw, r, start, nidx, nxi, ngam, walls, mat, dt, fx, fy, tq, log_j, log_f)
+            deep = forces_parallel(n, x, y, pvx, pvy, pw, r, start, nidx, nxi, ngam, walls, mat, dt, fx, fy, tq,
+                                   log_j, log_f)
         else:
-            forces_serial(n, x, y, pvx, pvy, pw, r, start, nidx, nxi, ngam, walls, mat, dt, fx, fy, tq)
+            deep = forces_serial(n, x, y, pvx, pvy, pw, r, start, nidx, nxi, ngam, walls, mat, dt, fx, fy, tq)
         fluid_forces(n, r, m, pvx, pvy, fluid, rho_p, gx, gy, fx, fy)
+        if deep:
+            return TOO_DEEP, step, builds, deep
     if n_steps > 0 and not kick(n, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, 0.5 * dt):
         return NONFINITE, n_steps, builds, 0
     return OK, n_steps, builds, 0

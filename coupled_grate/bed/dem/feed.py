@@ -13,22 +13,26 @@ import numpy as np
 
 
 class Feeder:
-    """region (x0, y0, x1, y1) [m]; rate [kg/s]; diameters [m] with fractions by "number" or
-    "mass"; density rho [kg/m3] (spheres); seed of the random generator; tries per particle."""
+    """region (x0, y0, x1, y1) [m]; rate [kg/s] from `start` to `stop` [s]; diameters [m] with
+    fractions by "number" or "mass"; density rho [kg/m3] (spheres; `masses` [kg] per class for
+    other shapes); velocity (vx, vy) [m/s] of the inserted particles; seed of the random
+    generator; tries per particle."""
 
-    def __init__(self, region, rate, diameters, fractions, rho, basis="number", seed=0, tries=50):
+    def __init__(self, region, rate, diameters, fractions, rho, basis="number", seed=0, tries=50,
+                 velocity=(0.0, 0.0), start=0.0, stop=np.inf, masses=None):
         fractions = np.asarray(fractions, float)
         if basis not in ("number", "mass"):
             raise ValueError(f"fraction basis {basis!r}: allowed 'number', 'mass'")
         if len(fractions) != len(diameters) or np.any(fractions < 0) or fractions.sum() <= 0:
             raise ValueError("fractions: one non-negative value per diameter, not all zero")
         d = np.asarray(diameters, float)
-        mass = rho * np.pi * d ** 3 / 6.0
+        mass = rho * np.pi * d ** 3 / 6.0 if masses is None else np.asarray(masses, float)
         p = fractions / mass if basis == "mass" else fractions   # number fractions either way
         self.region, self.rate, self.d, self.p = region, float(rate), d, p / p.sum()
         self.mass_of = mass
         self.rng = np.random.default_rng(seed)
         self.tries = tries
+        self.velocity, self.start, self.stop = tuple(velocity), float(start), float(stop)
         self.fed = 0.0
         self.next_size = self._draw()
 
@@ -50,7 +54,7 @@ class Feeder:
 
     def feed(self, system):
         """Insert into `system` what is due at its current time; returns the mass inserted [kg]."""
-        due = self.rate * system.time - self.fed
+        due = self.rate * max(0.0, min(system.time, self.stop) - self.start) - self.fed
         xs, ys, rs = [], [], []
         inserted = 0.0
         x0, y0, x1, y1 = self.region
@@ -68,7 +72,7 @@ class Feeder:
         self.fed += inserted
         self._deficit = max(0.0, due - self.mass_of[self.next_size])
         if xs:
-            system.insert(xs, ys, rs)
+            system.insert(xs, ys, rs, *self.velocity)
         return float(inserted)
 
     def _place(self, system, xs, ys, rs, r, x0, y0, x1, y1):

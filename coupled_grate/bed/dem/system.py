@@ -271,6 +271,11 @@ class ParticleSystem:
             n_steps -= done
             if status == engine.NONFINITE:
                 raise RuntimeError(f"non-finite velocity at step {self.steps}")
+            if status == engine.TOO_DEEP:
+                raise RuntimeError(
+                    f"{need} contact(s) at step {self.steps} (t = {self.time:.6g} s) are too deep: a "
+                    "pair overlaps by more than the smaller radius, or a particle by 0.9 of its radius into a "
+                    "wall; the springs are too soft for the load or the impact speed: raise the stiffness")
             if status == engine.OVERFLOW:             # enlarge the lists and finish the step
                 self._allocate_lists(2 * need, keep_saved=True)
                 self.start[:] = 0

@@ -1,0 +1,202 @@
+"""The DEM bed as a BedModel: a ParticleSystem built from the scene, fed, emptied, recorded.
+
+The bed advances in chunks of whole steps between the feeder's insertion times (every
+`feeder.interval`, counted in steps from t = 0) and the targets the Simulation asks for; after
+each chunk the particles that left the domain are removed (and logged: id, birth, exit time,
+mass) and the feeder inserts what is due. The chunk boundaries are the same in a run restarted
+from a checkpoint, so a restart continues bit for bit in serial mode.
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from ...core.diagnostics import NumericalFailure
+from .feed import Feeder
+from .materials import particle_mass, resolve, shortest_contact_time
+from .system import Material, ParticleSystem
+from .walls import Wall
+
+PARTICLE_FIELDS = ("position", "vx", "vy", "omega", "radius", "id", "birth")
+
+
+def material(contact):
+    """A contact Material from a ContactSection."""
+    return Material(contact.stiffness, contact.restitution, contact.friction, kappa=contact.tangential_ratio,
+                    gamma_t_ratio=contact.tangential_damping, k_t=contact.tangential_stiffness or None,
+                    mu_r=contact.rolling_friction)
+
+
+def container_walls(container):
+    """Segments of the box: floor and both sides ('closed'), the floor only, or none."""
+    L, H = container.length, container.height
+    floor = Wall.segment((0.0, 0.0), (L, 0.0))
+    sides = [Wall.segment((0.0, 0.0), (0.0, H)), Wall.segment((L, 0.0), (L, H))]
+    return {"closed": [floor] + sides, "floor": [floor], "none": []}[container.walls]
+
+
+def size_classes(particles):
+    """(diameters [m], number probabilities, masses [kg]) of the size distribution."""
+    d = np.asarray(particles.diameters, float)
+    m = np.array([particle_mass(particles, di) for di in d])
+    f = np.asarray(particles.fractions, float)
+    p = f / m if particles.fraction_basis == "mass" else f
+    return d, p / p.sum(), m
+
+
+def lattice(initial, particles):
+    """Centres and radii [m] of the initial lattice (empty: none), sizes drawn by number."""
+    if initial.shape == "empty":
+        return np.zeros(0), np.zeros(0), np.zeros(0)
+    rng = np.random.default_rng(initial.seed)
+    d, p, _ = size_classes(particles)
+    gx, gy = np.meshgrid(initial.origin[0] + initial.spacing * np.arange(initial.columns),
+                         initial.origin[1] + initial.spacing * np.arange(initial.rows))
+    n = gx.size
+    r = 0.5 * d[rng.choice(len(d), size=n, p=p)]
+    x = gx.ravel() + rng.uniform(-initial.jitter, initial.jitter, n)
+    y = gy.ravel() + rng.uniform(-initial.jitter, initial.jitter, n)
+    return x, y, r
+
+
+class DemBed:
+    """The soft-sphere DEM bed of the dissertation (section 4.1) in a box, with a feeder."""
+
+    name = "dem"
+
+    def __init__(self, *, dt, bed):
+        """dt [s] (0: bed.dt_safety times the shortest contact time, Eq. 4-13); bed: DemBedSection."""
+        particles, pp, pw = resolve(bed)
+        self.spec, self.container = particles, bed.container
+        c = bed.container
+        self.box = (0.0, 0.0, c.length, c.height)
+        x, y, r = lattice(bed.initial, particles)
+        d_min = min(particles.diameters)
+        f = bed.fluid
+        fluid = (f.density, f.velocity[0], f.velocity[1], f.drag_coefficient) if f.density > 0.0 else None
+        self.dt = float(dt) if dt > 0.0 else bed.dt_safety * shortest_contact_time(particles, pp, pw)
+        self.system = ParticleSystem(
+            x, y, r, particles.density, pp=material(pp), pw=material(pw), box=self.box,
+            walls=container_walls(c), gravity=tuple(bed.gravity), dt=self.dt, skin=bed.skin or 0.2 * d_min,
+            parallel=bed.parallel, shape=particles.shape, thickness=particles.thickness or None, fluid=fluid)
+        self.initial_mass = float(self.system.m.sum())
+        fd = bed.feeder
+        self.feeder = None
+        if fd.rate > 0.0:
+            d, p, m = size_classes(particles)
+            self.feeder = Feeder(fd.region, fd.rate, d, p, particles.density, basis="number", seed=fd.seed,
+                                 velocity=fd.speed, start=fd.start, stop=fd.stop, masses=m)
+        self.feed_every = max(1, int(round(fd.interval / self.dt)))
+
+    # ---------------------------------------------------------------- time
+    @property
+    def step(self) -> int:
+        return self.system.steps
+
+    @property
+    def time(self) -> float:
+        return self.system.time
+
+    def advance(self, t_target: float) -> None:
+        """Advance to the step nearest t_target [s], feeding and removing between chunks."""
+        target = int(round(t_target / self.dt))
+        s = self.system
+        while s.steps < target:
+            chunk = min(target, (s.steps // self.feed_every + 1) * self.feed_every) - s.steps
+            try:
+                s.step(chunk)
+                s.remove_outside()
+                if self.feeder is not None and s.steps % self.feed_every == 0:
+                    self.feeder.feed(s)
+            except (RuntimeError, ValueError) as e:
+                raise NumericalFailure(f"DEM bed: {e}") from None
+
+    # ---------------------------------------------------------------- diagnostics
+    def balance(self) -> dict:
+        """Mass balance [kg]: `residual` = initial + fed - bed - out (round-off only)."""
+        s = self.system
+        out = float(sum(o[3] for o in s.outflow))
+        fed = self.feeder.fed if self.feeder is not None else 0.0
+        bed = float(s.m.sum())
+        return dict(initial=self.initial_mass, fed=fed, bed=bed, out=out,
+                    residual=self.initial_mass + fed - bed - out)
+
+    def contacts(self):
+        """(owner, partner) index pairs of the particle contacts in overlap, and the overlaps [m]."""
+        s = self.system
+        c = s.start[s.n]
+        owner = np.repeat(np.arange(s.n), np.diff(s.start[:s.n + 1]))
+        j = s.nidx[:c]
+        pair = j >= 0
+        i, j = owner[pair], j[pair]
+        delta = s.r[i] + s.r[j] - np.hypot(s.x[i] - s.x[j], s.y[i] - s.y[j])
+        touch = delta > 0.0
+        return i[touch], j[touch], delta[touch]
+
+    def max_overlap(self) -> float:
+        """The largest particle overlap relative to the smaller radius of its pair."""
+        i, j, delta = self.contacts()
+        if len(delta) == 0:
+            return 0.0
+        return float(np.max(delta / np.minimum(self.system.r[i], self.system.r[j])))
+
+    def surface_height(self):
+        """Height [m] of the highest particle top over each bin of the grid (0 where empty)."""
+        s = self.system
+        edges = self.grid()["x_edges"]
+        h = np.zeros(len(edges) - 1)
+        k = np.clip(np.searchsorted(edges, s.x, side="right") - 1, 0, len(h) - 1)
+        np.maximum.at(h, k, s.y + s.r)
+        return h
+
+    def outputs(self) -> dict:
+        """The fixed-size records of each output time (`/tasks/<name>`); the particles go to
+        /particles (`particles()`)."""
+        s = self.system
+        b = self.balance()
+        i, _, _ = self.contacts()
+        return {"bed_mass": b["bed"], "fed_mass": b["fed"], "out_mass": b["out"], "particles": s.n,
+                "kinetic_energy": s.kinetic_energy(), "max_overlap": self.max_overlap(),
+                "coordination": 2.0 * len(i) / max(s.n, 1), "list_builds": s.builds,
+                "surface_height": self.surface_height()}
+
+    def particles(self) -> dict:
+        """Per-particle arrays of this record: position (n, 2) [m], vx, vy [m/s], omega [rad/s],
+        radius [m], id, birth [s]."""
+        s = self.system
+        return {"position": np.column_stack([s.x, s.y]), "vx": s.vx.copy(), "vy": s.vy.copy(),
+                "omega": s.w.copy(), "radius": s.r.copy(), "id": s.pid.copy(), "birth": s.birth.copy()}
+
+    def grid(self) -> dict:
+        """Static description (`/grid`): bins along x of the surface height, the box, dt."""
+        L = self.container.length
+        bins = max(1, int(L / (2.0 * max(self.spec.diameters))))
+        edges = np.linspace(0.0, L, bins + 1)
+        return {"x": 0.5 * (edges[1:] + edges[:-1]), "x_edges": edges,
+                "attrs": dict(model=self.name, box=np.array(self.box), dt=self.dt, t_n=self.system.t_n,
+                              initial_mass=self.initial_mass,
+                              feed_rate=self.feeder.rate if self.feeder is not None else 0.0)}
+
+    # ---------------------------------------------------------------- checkpoints
+    def state(self) -> dict:
+        """Everything needed to continue bit for bit: the particle system and the feeder."""
+        st = {f"system/{k}": v for k, v in self.system.state().items()}
+        st["initial_mass"] = np.float64(self.initial_mass)
+        if self.feeder is not None:
+            f = self.feeder.state()
+            st["feeder"] = json.dumps(dict(rng=f["rng"], fed=f["fed"], next_size=f["next_size"]))
+        return st
+
+    def restore(self, st: dict) -> None:
+        keys = {k.split("/", 1)[1]: v for k, v in st.items() if k.startswith("system/")}
+        if not keys:
+            raise ValueError("the checkpoint holds no DEM particle system")
+        self.system.restore(keys)
+        self.initial_mass = float(st["initial_mass"])
+        if self.feeder is not None:
+            if "feeder" not in st:
+                raise ValueError("the scene has a feeder, the checkpoint none")
+            f = json.loads(st["feeder"] if isinstance(st["feeder"], str) else st["feeder"].item())
+            self.feeder.restore(f)
+

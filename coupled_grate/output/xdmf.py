@@ -1,0 +1,60 @@
+"""An XDMF sidecar for a run file's particles, so ParaView (or VisIt) opens them directly.
+
+`<run>.xdmf` beside `<run>.h5` describes one grid per record of /particles: a Polyvertex
+topology over the record's particles, their positions as XY geometry, and every other particle
+array as a node attribute, each a hyperslab (start, count) of the run file's datasets; a temporal
+collection carries the record times. Written to a temporary name and renamed, like the run file.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+
+def _item(h5name, path, start, count, shape, dtype):
+    """A hyperslab DataItem: rows start .. start + count of dataset `path` (shape, dtype)."""
+    cols = shape[1] if len(shape) > 1 else 1
+    dims = f"{count} {cols}" if len(shape) > 1 else f"{count}"
+    full = " ".join(str(s) for s in shape)
+    kind = "Int" if dtype.kind in "iu" else "Float"
+    if len(shape) > 1:
+        slab = f"{start} 0 1 1 {count} {cols}"
+        slab_dims = "3 2"
+    else:
+        slab = f"{start} 1 {count}"
+        slab_dims = "3 1"
+    return (f'<DataItem ItemType="HyperSlab" Dimensions="{dims}" Type="HyperSlab">'
+            f'<DataItem Dimensions="{slab_dims}" Format="XML">{slab}</DataItem>'
+            f'<DataItem Dimensions="{full}" NumberType="{kind}" Precision="{dtype.itemsize}" '
+            f'Format="HDF">{h5name}:{path}</DataItem></DataItem>')
+
+
+def write_particles_xdmf(h5, h5name: str, xdmf_path) -> None:
+    """Write the sidecar for the open h5py file `h5` (named `h5name` beside `xdmf_path`)."""
+    if "particles" not in h5:
+        return
+    g = h5["particles"]
+    times = h5["scales/time"][:]
+    starts, counts = g["start"][:], g["count"][:]
+    arrays = [(k, g[k]) for k in g if k not in ("start", "count")]
+    grids = []
+    for t, start, count in zip(times, starts, counts):
+        parts = [f'<Grid Name="particles" GridType="Uniform"><Time Value="{float(t)!r}"/>',
+                 f'<Topology TopologyType="Polyvertex" NumberOfElements="{count}" NodesPerElement="1"/>',
+                 '<Geometry GeometryType="XY">',
+                 _item(h5name, "/particles/position", start, count, g["position"].shape, g["position"].dtype),
+                 '</Geometry>']
+        for name, ds in arrays:
+            if name != "position":
+                parts.append(f'<Attribute Name={quoteattr(name)} AttributeType="Scalar" Center="Node">'
+                             + _item(h5name, f"/particles/{name}", start, count, ds.shape, ds.dtype)
+                             + "</Attribute>")
+        grids.append("".join(parts) + "</Grid>")
+    text = ('<?xml version="1.0" ?>\n<Xdmf Version="3.0"><Domain>'
+            '<Grid Name="bed" GridType="Collection" CollectionType="Temporal">\n'
+            + "\n".join(grids) + "\n</Grid></Domain></Xdmf>\n")
+    path = Path(xdmf_path)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
