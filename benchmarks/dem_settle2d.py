@@ -5,14 +5,22 @@
 y = 0, k_n = 1000 N/m, k_t = 2/7 k_n, LAMMPS' mass-specific damping gamma_n = 1006.5857 1/s (e_n =
 0.5 particle-particle; 0.366 on the walls, where LAMMPS' m_eff is the particle's mass), gamma_t =
 gamma_n / 2, mu = 0.5, dt = 2.5e-5 s; phase 1: 20,000 steps (fall, impact, compaction), phase 2:
-20,000 steps (the dense bed). Prints ns per particle-step per phase, serial and with `prange`.
+20,000 steps (the dense bed). Prints ns per particle-step per phase, serial and with `prange`
+(whole phase, and the median of its 2,000-step chunks, which shrugs off a busy neighbour), and,
+given a LAMMPS binary, LAMMPS' on the same input on one core in the same sitting, and the ratios.
 
-    python benchmarks/dem_settle2d.py [--steps 20000] [--threads 1 2]
-LAMMPS, same scene, one core (see shared/benchmarks/lammps_settle2d/README.md for the command).
+    python benchmarks/dem_settle2d.py [--steps 20000] [--threads 1 2] [--lammps PATH/lmp]
+(`pip install "lammps[mpi]"` in a scratch venv gives a LAMMPS with the GRANULAR package.)
 """
 import argparse
 import math
+import os
+import re
+import shutil
+import subprocess
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -40,27 +48,61 @@ def build(parallel):
                           dt=2.5e-5, parallel=parallel)
 
 
+LAMMPS_INPUT = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "lammps_settle2d" / "in.settle2d"
+
+
+def run_lammps(binary, steps, particles=10000):
+    """ns per particle-step of LAMMPS' two phases (its "Loop time" lines), on core 0 alone."""
+    with tempfile.TemporaryDirectory() as tmp:
+        shutil.copy(LAMMPS_INPUT, tmp)
+        env = dict(os.environ, OMP_NUM_THREADS="1")
+        out = subprocess.run(["taskset", "-c", "0", binary, "-in", "in.settle2d", "-var", "nrun", str(steps)],
+                             cwd=tmp, env=env, capture_output=True, text=True, check=True).stdout
+    loops = [float(v) for v in re.findall(r"Loop time of ([0-9.eE+-]+)", out)]
+    return [t / (particles * steps) * 1e9 for t in loops]
+
+
+def phase(s, steps, chunk=2000):
+    """(ns per particle-step over the phase, median over its chunks)."""
+    times = []
+    for _ in range(max(1, steps // chunk)):
+        t0 = time.perf_counter()
+        s.step(min(chunk, steps))
+        times.append(time.perf_counter() - t0)
+    per = float(np.sum(times)) / (s.n * steps) * 1e9
+    return per, float(np.median(times)) / (s.n * min(chunk, steps)) * 1e9
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=20000, help="steps per phase")
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    p.add_argument("--lammps", help="a LAMMPS binary to run on the same input, for the ratio")
     args = p.parse_args()
     import numba
+    results = {}
     for threads in args.threads:
         numba.set_num_threads(threads)
         s = build(parallel=threads > 1)
         s.step(10)                                   # compile (or load from cache)
         s = build(parallel=threads > 1)
-        out = []
-        for phase in (1, 2):
-            t0 = time.perf_counter()
-            s.step(args.steps)
-            wall = time.perf_counter() - t0
-            out.append(wall / (s.n * args.steps) * 1e9)
-        contacts = 2 * np.count_nonzero((s.nkey[:s.start[s.n]] >= 0) & (s.nxi[:s.start[s.n], 0] != 0.0)) / s.n
-        print(f"threads {threads}: phase 1 {out[0]:.1f} ns, phase 2 (dense) {out[1]:.1f} ns per particle-step; "
-              f"max y {s.y.max():.4f} m, kinetic energy {s.kinetic_energy():.4g} J, "
-              f"{contacts:.2f} sliding-or-sticking particle contacts per particle, {s.builds} list builds")
+        results[threads] = [phase(s, args.steps) for _ in (1, 2)]
+        c = s.start[s.n]
+        contacts = 2 * np.count_nonzero((s.nkey[:c] >= 0) & (s.nxi[:c, 0] != 0.0)) / s.n
+        (p1, m1), (p2, m2) = results[threads]
+        print(f"threads {threads}: phase 1 {p1:.1f} ns (chunk median {m1:.1f}), phase 2 (dense) {p2:.1f} ns "
+              f"(chunk median {m2:.1f}) per particle-step; max y {s.y.max():.4f} m, kinetic energy "
+              f"{s.kinetic_energy():.4g} J, {contacts:.2f} contacts per particle, {s.builds} list builds", flush=True)
+    if 1 in results and 2 in results:
+        print(f"speed-up on 2 threads: phase 1 {results[1][0][0] / results[2][0][0]:.2f}, "
+              f"phase 2 {results[1][1][0] / results[2][1][0]:.2f} (chunk medians "
+              f"{results[1][0][1] / results[2][0][1]:.2f}, {results[1][1][1] / results[2][1][1]:.2f})")
+    if args.lammps:
+        lmp = run_lammps(args.lammps, args.steps)
+        print(f"LAMMPS, one core: phase 1 {lmp[0]:.1f} ns, phase 2 (dense) {lmp[1]:.1f} ns per particle-step")
+        if 1 in results:
+            print(f"LAMMPS / ours (serial): phase 1 {lmp[0] / results[1][0][0]:.2f}, "
+                  f"phase 2 {lmp[1] / results[1][1][0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -132,19 +132,21 @@ def test_a_spinning_sphere_reaches_the_rolling_velocity():
 def test_parallel_runs_repeat_bit_for_bit_and_equal_the_serial_run_to_round_off():
     """Each thread sums a fixed block of owners into its own buffer and the buffers are added in
     order: two parallel runs are identical; the serial run sums in another order, so the two agree
-    to round-off (1e-16 per step, grown by the bed's chaos to well under 1e-9 m in 300 steps)."""
+    to round-off (1e-16 per step, grown by the bed's chaos to well under 1e-9 m in 3000 steps, as the
+    lattice falls onto the floor)."""
     import numba
     rng = np.random.default_rng(5)
     mat = Material(1000.0, 0.5, 0.5, gamma_t_ratio=0.5)
-    x = rng.uniform(0.01, 0.29, 400)
-    y = rng.uniform(0.01, 0.5, 400)
+    gx, gy = np.meshgrid(0.02 + 0.0125 * np.arange(20), 0.02 + 0.0125 * np.arange(20))
+    x = gx.ravel() + rng.uniform(-0.0015, 0.0015, 400)
+    y = gy.ravel() + rng.uniform(-0.0015, 0.0015, 400)
     walls = [(0.0, 0.0, 0.3, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.6, 0.0, 0.0), (0.3, 0.0, 0.3, 0.6, 0.0, 0.0)]
     numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
     runs = []
     for parallel in (False, True, True):
         s = ParticleSystem(x, y, 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.3, 0.6), walls=walls,
                            parallel=parallel)
-        s.step(300)
+        s.step(3000)
         runs.append((s.x.copy(), s.y.copy(), s.vx.copy(), s.w.copy()))
     for a, b in zip(runs[1], runs[2]):
         assert np.array_equal(a, b)
