@@ -7,7 +7,7 @@ from __future__ import annotations
 import dataclasses
 import typing
 
-from .load import _tables
+from .load import _table_array, _tables
 from .schema import REQUIRED, Scene
 
 HEADER = """# Scene files
@@ -49,6 +49,9 @@ def _table(cls, name, out, variant=""):
             model = dataclasses.fields(sub)[0]
             tag = f" (model = \"{model.default}\")" if len(tables) > 1 else ""
             subs.append((sub, f"{name}.{f.name}" if name else f.name, tag))
+        if _table_array(t) is not None:
+            subs.append((_table_array(t), f"[{name}.{f.name}]", variant))
+            continue
         if tables:
             continue
         m = f.metadata

@@ -85,6 +85,14 @@ def _tables(ftype) -> list:
     return []
 
 
+def _table_array(ftype):
+    """The section class of an array of tables (`tuple[Section, ...]`), or None."""
+    args = typing.get_args(ftype)
+    if typing.get_origin(ftype) is tuple and args and dataclasses.is_dataclass(args[0]):
+        return args[0]
+    return None
+
+
 def _pick(classes, table: dict, key: str):
     """The class of a union whose `model` default is the table's `model` (default: the first)."""
     if len(classes) == 1:
@@ -165,6 +173,11 @@ def _array(value, key: str, meta):
 
 def _value(f: dataclasses.Field, ftype, value, key: str):
     """The file's `value` for field `f` converted to the field's type, or _Invalid."""
+    element = _table_array(ftype)
+    if element is not None:
+        if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+            raise _Invalid(key, f"must be an array of tables [[{key}]], got {_got(value)}")
+        return tuple(_build(element, v, f"{key}[{i}]") for i, v in enumerate(value))
     tables = _tables(ftype)
     if tables:
         if not isinstance(value, dict):

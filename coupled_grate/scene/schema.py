@@ -91,6 +91,43 @@ class ContainerSection:
                        doc="floor and both sides, the floor only (particles leave over the sides), or no walls")
 
 
+@dataclass(frozen=True, kw_only=True)
+class WallSection:
+    """One wall of the DEM domain ([[bed.walls]]): a segment or a circle and its motion law."""
+    shape: str = param("segment", choices=("segment", "circle"), doc="a line segment, or a circle (a roll)")
+    points: tuple = param(unit="m", doc="segment: (x0, y0, x1, y1); circle: (x, y, radius), at t = 0")
+    law: str = param("fixed", choices=("fixed", "translate", "oscillate", "stroke", "rotate"),
+                     doc="motion law (bed/dem/walls.py)")
+    velocity: tuple = param([0.0, 0.0], unit="m/s", doc="translate: (vx, vy)")
+    amplitude: tuple = param([0.0, 0.0], unit="m", doc="oscillate: displacement amplitude (ax, ay)")
+    frequency: float = param(0.0, unit="1/s", lo=0.0, doc="oscillate: frequency")
+    phase: float = param(0.0, unit="rad", doc="oscillate: phase")
+    direction: tuple = param([1.0, 0.0], unit="-", doc="stroke: direction of the forward stroke")
+    length: float = param(0.0, unit="m", lo=0.0, doc="stroke: length")
+    v_forward: float = param(0.0, unit="m/s", lo=0.0, doc="stroke: forward speed")
+    v_return: float = param(0.0, unit="m/s", lo=0.0, doc="stroke: return speed")
+    dwell: float = param(0.0, unit="s", lo=0.0, doc="stroke: rest at each end")
+    pivot: tuple = param([0.0, 0.0], unit="m", doc="rotate: centre of rotation (px, py)")
+    omega: float = param(0.0, unit="rad/s", doc="rotate: angular velocity (counter-clockwise > 0)")
+
+    def check(self, key):
+        n = {"segment": 4, "circle": 3}[self.shape]
+        if len(self.points) != n:
+            yield f"{key}.points", f"has {len(self.points)} values: a {self.shape} needs {n}"
+        elif self.shape == "segment" and self.points[:2] == self.points[2:]:
+            yield f"{key}.points", "the segment has no length"
+        elif self.shape == "circle" and self.points[2] <= 0.0:
+            yield f"{key}.points", f"circle radius {self.points[2]}: must be > 0"
+        pairs = ("velocity", "amplitude", "direction", "pivot")
+        for name in pairs:
+            if len(getattr(self, name)) != 2:
+                yield f"{key}.{name}", f"must have 2 components, got {len(getattr(self, name))}"
+        if self.law == "oscillate" and self.frequency <= 0.0:
+            yield f"{key}.frequency", "= 0: an oscillating wall needs a frequency > 0"
+        if self.law == "stroke" and (self.length <= 0.0 or self.v_forward <= 0.0 or self.v_return <= 0.0):
+            yield f"{key}.length", "a stroke needs length, v_forward and v_return > 0"
+
+
 @dataclass(frozen=True)
 class LatticeSection:
     """The DEM bed at t = 0: empty, or particles on a jittered square lattice."""
@@ -253,6 +290,7 @@ class DemBedSection:
     skin: float = param(0.0, unit="m", lo=0.0, doc="neighbour-list skin (0: 0.4 of the smallest radius)")
     parallel: bool = param(False, doc="threaded force loop (repeatable for a given thread count; serial mode is bit for bit)")
     gravity: tuple = param([0.0, -9.81], unit="m/s2", doc="gravity (gx, gy)")
+    walls: tuple[WallSection, ...] = param([], doc="[[bed.walls]]: walls beside the container's")
     initial: LatticeSection = section(LatticeSection)
     feeder: FeederSection = section(FeederSection)
     fluid: FluidSection = section(FluidSection)
@@ -279,6 +317,8 @@ class DemBedSection:
                 yield "bed.feeder.stop", f"= {f.stop} must be later than bed.feeder.start = {f.start}"
         if len(self.gravity) != 2:
             yield "bed.gravity", f"must have 2 components (gx, gy), got {len(self.gravity)}"
+        for k, wall in enumerate(self.walls):
+            yield from wall.check(f"bed.walls[{k}]")
         yield from self._check_lattice()
 
     def _check_lattice(self):

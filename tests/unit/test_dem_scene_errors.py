@@ -22,6 +22,9 @@ CASES = {
     "bool_for_parallel": ("bed.parallel", "must be true or false, got integer 1"),
     "zero_stiffness": ("bed.particle_particle.stiffness", "= 0.0 is out of range: allowed 0 < value <= 1e+12 (N/m)"),
     "disc_without_thickness": ("bed.particles.thickness", "discs need a thickness > 0"),
+    "wall_points_count": ("bed.walls[0].points", "has 4 values: a circle needs 3"),
+    "wall_stroke_without_speed": ("bed.walls[0].length", "a stroke needs length, v_forward and v_return > 0"),
+    "wall_not_a_table": ("bed.walls", "must be an array of tables [[bed.walls]], got integer 3"),
 }
 
 
@@ -55,3 +58,18 @@ def test_dissertation_set_uses_table_4_3_ratios_a_possible_poisson_ratio_and_tab
     assert pp.tangential_stiffness == 870.0 and pw.tangential_stiffness == 860.0
     assert particles.diameters == (0.0083, 0.0157, 0.0227, 0.0298, 0.0367) and len(set(particles.fractions)) == 1
     assert (particles.density, pp.restitution, pp.friction, pw.friction) == (700.0, 0.3, 0.5, 0.5)
+
+
+def test_scene_walls_become_walls_with_their_motion_laws(tmp_path):
+    """[[bed.walls]]: a roll turning about its axis and a bar on a stroke, next to the box."""
+    from coupled_grate.bed.dem.walls import OMEGA, ROTATE, STROKE, VX
+    from coupled_grate.scene.build import build_bed
+    text = (BAD / "_valid.toml").read_text() + (
+        '\n[[bed.walls]]\nshape = "circle"\npoints = [0.2, 0.3, 0.05]\nlaw = "rotate"\npivot = [0.2, 0.3]\n'
+        'omega = -0.5\n\n[[bed.walls]]\npoints = [0.0, 0.2, 0.1, 0.2]\nlaw = "stroke"\ndirection = [1.0, 0.0]\n'
+        'length = 0.05\nv_forward = 0.01\nv_return = 0.02\n')
+    path = tmp_path / "walls.toml"
+    path.write_text(text)
+    s = build_bed(load_scene(path).scene).system
+    assert list(s.wall_law) == [0, 0, 0, ROTATE, STROKE]           # floor, two sides, the two walls
+    assert s.walls[3, OMEGA] == -0.5 and s.walls[4, VX] == 0.01      # at t = 0: forward at 10 mm/s

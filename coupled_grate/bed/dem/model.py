@@ -36,6 +36,18 @@ def container_walls(container):
     return {"closed": [floor] + sides, "floor": [floor], "none": []}[container.walls]
 
 
+def scene_wall(w):
+    """A Wall from a WallSection (its law's parameters by name, walls.py)."""
+    params = {"translate": dict(vx=w.velocity[0], vy=w.velocity[1]),
+              "oscillate": dict(ax=w.amplitude[0], ay=w.amplitude[1], frequency=w.frequency, phase=w.phase),
+              "stroke": dict(direction=tuple(w.direction), length=w.length, v_forward=w.v_forward,
+                             v_return=w.v_return, dwell=w.dwell),
+              "rotate": dict(px=w.pivot[0], py=w.pivot[1], omega=w.omega)}.get(w.law, {})
+    if w.shape == "circle":
+        return Wall.circle(tuple(w.points[:2]), w.points[2], w.law, **params)
+    return Wall.segment(tuple(w.points[:2]), tuple(w.points[2:]), w.law, **params)
+
+
 def size_classes(particles):
     """(diameters [m], number probabilities, masses [kg]) of the size distribution."""
     d = np.asarray(particles.diameters, float)
@@ -78,7 +90,7 @@ class DemBed:
         self.dt = float(dt) if dt > 0.0 else bed.dt_safety * shortest_contact_time(particles, pp, pw)
         self.system = ParticleSystem(
             x, y, r, particles.density, pp=material(pp), pw=material(pw), box=self.box,
-            walls=container_walls(c), gravity=tuple(bed.gravity), dt=self.dt, skin=bed.skin or 0.2 * d_min,
+            walls=container_walls(c) + [scene_wall(w) for w in bed.walls], gravity=tuple(bed.gravity), dt=self.dt, skin=bed.skin or 0.2 * d_min,
             parallel=bed.parallel, shape=particles.shape, thickness=particles.thickness or None, fluid=fluid)
         self.initial_mass = float(self.system.m.sum())
         fd = bed.feeder
