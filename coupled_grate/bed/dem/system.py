@@ -63,7 +63,7 @@ class ParticleSystem:
         self.pid = np.arange(n, dtype=np.int64)
         self.birth = np.zeros(n)                       # time each particle entered [s]
         self.next_id = n
-        self.outflow = []                              # (id, birth, exit time, mass) of removed particles
+        self.outflow = []                              # (id, birth, exit time, mass, radius) of removed particles
         self.x_ref, self.y_ref = np.zeros(n), np.zeros(n)
         self.fx, self.fy, self.tq = np.zeros(n), np.zeros(n), np.zeros(n)
         self.pvx, self.pvy, self.pw_ = np.zeros(n), np.zeros(n), np.zeros(n)   # predicted velocities
@@ -177,14 +177,14 @@ class ParticleSystem:
 
     def remove_outside(self):
         """Remove the particles that left the box; their id, birth, exit time and mass go to
-        `outflow`. Returns the mass removed [kg]."""
+        `outflow` (with its radius). Returns the mass removed [kg]."""
         x0, y0, x1, y1 = self.box
         out = (self.x < x0) | (self.x > x1) | (self.y < y0) | (self.y > y1)
         if not out.any():
             return 0.0
         t = self.time
-        self.outflow += [(int(i), float(b), t, float(m)) for i, b, m in
-                         zip(self.pid[out], self.birth[out], self.m[out])]
+        self.outflow += [(int(i), float(b), t, float(m), float(r)) for i, b, m, r in
+                         zip(self.pid[out], self.birth[out], self.m[out], self.r[out])]
         mass = float(self.m[out].sum())
         self._reshape(keep=~out)
         return mass
@@ -215,7 +215,7 @@ class ParticleSystem:
         st.update({name: getattr(self, name)[:c].copy() for name in self.LISTS})
         st.update(start=self.start[:self.n + 1].copy(), steps=np.int64(self.steps), next_id=np.int64(self.next_id),
                   builds=np.int64(self.builds), skin=np.float64(self.skin),
-                  outflow=np.array(self.outflow, float).reshape(-1, 4), walls_ref=self.walls_ref.copy())
+                  outflow=np.array(self.outflow, float).reshape(-1, 5), walls_ref=self.walls_ref.copy())
         return st
 
     def restore(self, st: dict) -> None:
@@ -230,7 +230,7 @@ class ParticleSystem:
             getattr(self, name)[:c] = st[name]
         self.steps, self.next_id, self.builds = int(st["steps"]), int(st["next_id"]), int(st["builds"])
         self.skin = float(st["skin"])
-        self.outflow = [(int(i), b, t, m) for i, b, t, m in np.asarray(st["outflow"]).reshape(-1, 4)]
+        self.outflow = [(int(i), b, t, m, r) for i, b, t, m, r in np.asarray(st["outflow"]).reshape(-1, 5)]
         place_walls(self.time, self.wall_base, self.wall_law, self.wall_par, self.walls)
         self.walls_ref = np.array(st["walls_ref"])
         self._make_cells()

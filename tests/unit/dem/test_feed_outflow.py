@@ -51,8 +51,8 @@ def test_particles_leaving_the_box_are_counted_with_their_residence_time():
         s.step(1000)
         out += s.remove_outside()
     assert s.n == 0 and out == pytest.approx(total, rel=1e-12)
-    ids, births, exits, masses = zip(*s.outflow)
-    assert sorted(ids) == list(range(20)) and all(b == 0.0 for b in births)
+    ids, births, exits, masses, radii = zip(*s.outflow)
+    assert sorted(ids) == list(range(20)) and all(b == 0.0 for b in births) and set(radii) == {0.004}
     fall = np.sqrt(2 * (0.3 + 0.05) / 9.81)                   # free fall to the box's bottom
     assert min(exits) >= fall - 0.01 and max(exits) <= fall + 0.02
 
