@@ -1,4 +1,4 @@
-"""coupled-grate: run | check | plot | scenes.
+"""coupled-grate: run | check | plot | mixing | scenes.
 
 Exit codes: 0 success; 2 bad input (one line naming the file, the key and what is allowed);
 1 numerical failure (what diverged, where, and the last checkpoint kept).
@@ -23,6 +23,11 @@ def _parser():
     pl = sub.add_parser("plot", help="write PNG figures of a run file")
     pl.add_argument("run")
     pl.add_argument("--out", help="folder for the figures (default: <run>_plots)")
+    m = sub.add_parser("mixing", help="mixing measures and residence times of a DEM run file")
+    m.add_argument("run")
+    m.add_argument("--from", dest="t1", type=float, help="first time of the window [s] (default: the first record)")
+    m.add_argument("--to", dest="t2", type=float, help="last time of the window [s] (default: the last record)")
+    m.add_argument("--out", help="HDF5 file for the arrays (default: <run>_mixing.h5)")
     sub.add_parser("scenes", help="list the embedded scenes")
     return p
 
@@ -64,12 +69,29 @@ def _cmd_plot(args):
     return 0
 
 
+def _cmd_mixing(args):
+    import h5py
+    from .analysis.mixing import report, run_mixing
+    from .output.read import read_run
+    result = run_mixing(read_run(args.run), args.t1, args.t2)
+    out = Path(args.out) if args.out else Path(args.run).with_name(Path(args.run).stem + "_mixing.h5")
+    tmp = out.with_name(out.name + ".tmp")
+    with h5py.File(tmp, "w") as f:
+        for name, value in result.items():
+            f[name] = value
+    tmp.replace(out)
+    print(report(result))
+    print(out)
+    return 0
+
+
 def main(argv=None):
     args = _parser().parse_args(argv)
     from .core.diagnostics import InputError, NumericalFailure
     from .scene.load import SceneError
     try:
-        return {"run": _cmd_run, "check": _cmd_check, "plot": _cmd_plot, "scenes": _cmd_scenes}[args.command](args)
+        return {"run": _cmd_run, "check": _cmd_check, "plot": _cmd_plot, "mixing": _cmd_mixing,
+                "scenes": _cmd_scenes}[args.command](args)
     except (SceneError, InputError) as e:
         print(e, file=sys.stderr)              # "FILE: key: what is allowed", one line
         return 2

@@ -175,7 +175,10 @@ def residence_times(outflow, diameters, edges=None):
     t = log[:, 2] - log[:, 1]
     d = 2.0 * log[:, 4]
     if edges is None:
-        edges = np.histogram_bin_edges(t, 20) if len(t) else np.array([0.0, 1.0])
+        lo, hi = (float(t.min()), float(t.max())) if len(t) else (0.0, 1.0)
+        if hi - lo <= 1e-9 * max(abs(hi), 1e-30):        # one value: a unit-wide range around it
+            lo, hi = lo - 0.5, hi + 0.5
+        edges = np.linspace(lo, hi, 21)
     out = {}
     for dc in diameters:
         tc = t[np.isclose(d, dc, rtol=1e-9)]

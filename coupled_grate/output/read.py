@@ -20,6 +20,7 @@ class Run:
     grid_attrs: dict
     attrs: dict
     particle_counts: np.ndarray | None = None
+    logs: dict | None = None
 
     def at(self, name: str, t: float):
         """The record of task `name` nearest to time t."""
@@ -45,9 +46,10 @@ def read_run(path) -> Run:
             if "scales" not in f or "tasks" not in f:
                 raise InputError(f"{path}: not a coupled_grate run file (no /scales or /tasks)")
             counts = f["particles/count"][:] if "particles" in f else None
+            logs = {k: v[:] for k, v in f["logs"].items()} if "logs" in f else {}
             return Run(str(path), f["scales/time"][:], f["scales/iteration"][:],
                        {k: v[:] for k, v in f["tasks"].items()},
                        {k: v[:] for k, v in f["grid"].items()}, dict(f["grid"].attrs), dict(f.attrs),
-                       counts)
+                       counts, logs)
     except OSError as e:
         raise InputError(f"{path}: cannot read the run file: {e}") from None

@@ -104,6 +104,12 @@ class RunFile:
         n = self.h5["scales/time"].shape[0]
         if hasattr(model, "particles"):
             self._record_particles(model.particles(), n)
+        if hasattr(model, "logs"):
+            logs = self.h5.require_group("logs")
+            for name, value in model.logs().items():
+                if name in logs:
+                    del logs[name]
+                logs[name] = value
         tasks = self.h5["tasks"]
         for name, value in model.outputs().items():
             value = np.asarray(value, dtype=float)

@@ -153,6 +153,15 @@ class FeederSection:
 
 
 @dataclass(frozen=True)
+class MixingSection:
+    """The mixing measures recorded at each output time (bed/mixing.py, Eq. 4-14 to 4-29)."""
+    r_v: float = param(0.0, unit="m", lo=0.0, doc="radius r_V of the local mean velocity, Eq. 4-15 (0: 1.5 largest diameters)")
+    bin_width: float = param(0.0, unit="m", lo=0.0, doc="window dx of Eq. 4-20 and 4-25 (0: two largest diameters)")
+    x1: float = param(0.0, unit="m", lo=0.0, doc="start of the region of the class depths, Eq. 4-28")
+    x2: float = param(1e30, unit="m", lo=0.0, doc="end of that region (beyond the domain: its end)")
+
+
+@dataclass(frozen=True)
 class FluidSection:
     """A surrounding fluid: buoyancy and drag on every particle (dissertation section 4.1)."""
     density: float = param(0.0, unit="kg/m3", lo=0.0, hi=20000.0, doc="fluid density (0: none)")
@@ -294,6 +303,7 @@ class DemBedSection:
     initial: LatticeSection = section(LatticeSection)
     feeder: FeederSection = section(FeederSection)
     fluid: FluidSection = section(FluidSection)
+    mixing: MixingSection = section(MixingSection)
 
     NAMED = ("particles", "particle_particle", "particle_wall")
 

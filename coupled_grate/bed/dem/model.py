@@ -13,6 +13,7 @@ import json
 import numpy as np
 
 from ...core.diagnostics import NumericalFailure
+from .. import mixing
 from .feed import Feeder
 from .materials import particle_mass, resolve, shortest_contact_time
 from .system import Material, ParticleSystem
@@ -72,6 +73,23 @@ def lattice(initial, particles):
     return x, y, r
 
 
+def mixing_settings(section, particles, length):
+    """(r_V, dx, x1, x2) [m] of the recorded mixing measures, defaults resolved."""
+    d = max(particles.diameters)
+    return (section.r_v or 1.5 * d, section.bin_width or 2.0 * d, section.x1, min(section.x2, length))
+
+
+def mixing_outputs(x, y, vx, vy, r, centres, classes, settings):
+    """The recorded mixing measures of one state: p_x, p_y, p at the bin centres (Eq. 4-17 to
+    4-19) and the class depths D^L of each size class over [x1, x2] (Eq. 4-27)."""
+    r_v, dx, x1, x2 = settings
+    px, py, p = mixing.mixing_parameters(x, y, vx, vy, r_v, centres, dx)
+    depth = mixing.normalised_depth(x, y, dx)
+    d = 2.0 * r
+    dl = np.array([mixing.class_depth(depth, x, d, x1, x2, c * (1 - 1e-9), c * (1 + 1e-9)) for c in classes])
+    return {"p_x": px, "p_y": py, "p": p, "class_depth": dl}
+
+
 class DemBed:
     """The soft-sphere DEM bed of the dissertation (section 4.1) in a box, with a feeder."""
 
@@ -100,6 +118,7 @@ class DemBed:
             self.feeder = Feeder(fd.region, fd.rate, d, p, particles.density, basis="number", seed=fd.seed,
                                  velocity=fd.speed, start=fd.start, stop=fd.stop, masses=m)
         self.feed_every = max(1, int(round(fd.interval / self.dt)))
+        self.mixing = mixing_settings(bed.mixing, particles, c.length)
 
     # ---------------------------------------------------------------- time
     @property
@@ -168,10 +187,17 @@ class DemBed:
         s = self.system
         b = self.balance()
         i, _, _ = self.contacts()
-        return {"bed_mass": b["bed"], "fed_mass": b["fed"], "out_mass": b["out"], "particles": s.n,
-                "kinetic_energy": s.kinetic_energy(), "max_overlap": self.max_overlap(),
-                "coordination": 2.0 * len(i) / max(s.n, 1), "list_builds": s.builds,
-                "surface_height": self.surface_height()}
+        out = {"bed_mass": b["bed"], "fed_mass": b["fed"], "out_mass": b["out"], "particles": s.n,
+               "kinetic_energy": s.kinetic_energy(), "max_overlap": self.max_overlap(),
+               "coordination": 2.0 * len(i) / max(s.n, 1), "list_builds": s.builds,
+               "surface_height": self.surface_height()}
+        out.update(mixing_outputs(s.x, s.y, s.vx, s.vy, s.r, self.grid()["x"], self.spec.diameters, self.mixing))
+        return out
+
+    def logs(self) -> dict:
+        """Whole logs, replaced at each record (`/logs/<name>`): the outflow (id, birth, exit time,
+        mass, radius) of every particle that left."""
+        return {"outflow": np.array(self.system.outflow, float).reshape(-1, 5)}
 
     def particles(self) -> dict:
         """Per-particle arrays of this record: position (n, 2) [m], vx, vy [m/s], omega [rad/s],
@@ -186,7 +212,9 @@ class DemBed:
         bins = max(1, int(L / (2.0 * max(self.spec.diameters))))
         edges = np.linspace(0.0, L, bins + 1)
         return {"x": 0.5 * (edges[1:] + edges[:-1]), "x_edges": edges,
+                "classes": np.asarray(self.spec.diameters, float),
                 "attrs": dict(model=self.name, box=np.array(self.box), dt=self.dt, t_n=self.system.t_n,
+                              mixing=np.array(self.mixing),
                               initial_mass=self.initial_mass,
                               feed_rate=self.feeder.rate if self.feeder is not None else 0.0)}
 

@@ -1,0 +1,1 @@
+"""Analyses of run files (after the run): mixing and residence times."""
