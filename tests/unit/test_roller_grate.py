@@ -10,7 +10,10 @@ from coupled_grate.bed.grates.roller import roller_grate
 
 def test_six_rolls_with_their_gaps_and_declinations_span_the_dissertations_grate():
     walls, c = roller_grate()
-    assert len(c) == 6 and len(walls) == 7                       # back wall and six rolls
+    assert len(c) == 6 and len(walls) == 12                      # back wall, six rolls, five void floors
+    for k, w in enumerate(walls[7:]):                            # each floor spans its gap at centre height
+        (ax, ay), (bx, by) = w.geometry[:2], w.geometry[2:]
+        assert (ax - c[k][0], ay) == pytest.approx((0.455, c[k][1])) and (c[k + 1][0] - bx, by) == pytest.approx((0.455, c[k + 1][1]))
     c = np.array(c)
     d = np.diff(c, axis=0)
     np.testing.assert_allclose(np.hypot(d[:, 0], d[:, 1]) - 2 * 0.455, 0.227, rtol=1e-12)   # the gaps b
@@ -34,7 +37,7 @@ def test_roll_tops_move_downstream_at_omega_r_the_first_roll_faster():
 
 
 def test_bars_turn_with_their_roll_and_impossible_geometries_are_refused():
-    walls, c = roller_grate(bars=4, bar_height=0.05)
+    walls, c = roller_grate(bars=4, bar_height=0.05, void_floor=False)
     assert len(walls) == 1 + 6 * 5
     base, law, par = wall_arrays(walls)
     s0, s1 = np.zeros((len(walls), N_COLUMNS)), np.zeros((len(walls), N_COLUMNS))

@@ -12,6 +12,11 @@ carry the bed across in under two minutes.
 
 Frame: x downstream, y up; the first roll's centre at (x0, y0). A back wall closes the feed end
 above the first roll (its top, up to `back_height`).
+
+Below the gaps: the dissertation does not say what closes a gap of 0.227 m, wider than every
+particle of Table 4-4, yet finds the bed's vortices "in the void spaces between the rolls". By
+default (`void_floor`) a fixed segment joins neighbouring rolls at the height of their centres, so
+the voids above it fill with fuel instead of letting it fall through the grate.
 """
 from __future__ import annotations
 
@@ -33,10 +38,12 @@ def roll_centres(n, radius, gap, declination_deg, last_declination_deg, x0=0.0, 
 
 
 def roller_grate(n=6, radius=0.455, gap=0.227, declination_deg=16.0, last_declination_deg=8.0,
-                 omega=0.02, first_omega=0.025, bars=0, bar_height=0.0, back_height=1.0, x0=0.0, y0=0.0):
+                 omega=0.02, first_omega=0.025, bars=0, bar_height=0.0, back_height=1.0, void_floor=True,
+                 x0=0.0, y0=0.0):
     """(walls, centres): circles turning at -omega [rad/s] about their centres (clockwise: the top
     moves downstream; roll 1 at -first_omega), `bars` radial ribs of `bar_height` [m] per roll
-    turning with it, and the back wall. ValueError for a geometry that cannot work."""
+    turning with it, the back wall, and (void_floor) a fixed segment across each gap at the rolls'
+    centre height. ValueError for a geometry that cannot work."""
     if n < 1 or radius <= 0.0:
         raise ValueError(f"roller grate: {n} rolls of radius {radius} m: need n >= 1 and radius > 0")
     if gap <= 0.0:
@@ -55,4 +62,7 @@ def roller_grate(n=6, radius=0.455, gap=0.227, declination_deg=16.0, last_declin
             walls.append(Wall.segment((cx + radius * c, cy + radius * s),
                                       (cx + (radius + bar_height) * c, cy + (radius + bar_height) * s),
                                       "rotate", px=cx, py=cy, omega=w))
+    if void_floor:
+        for (ax, ay), (bx, by) in zip(centres[:-1], centres[1:]):
+            walls.append(Wall.segment((ax + radius, ay), (bx - radius, by), "fixed"))
     return walls, centres
