@@ -9,7 +9,6 @@ particle; these bulk measures converge. Wall time: the stepping only, after comp
 
     python benchmarks/dem_dt_convergence.py
 """
-import math
 import time
 from pathlib import Path
 

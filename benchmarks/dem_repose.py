@@ -8,8 +8,6 @@ docs/figures/dem_repose.png.    python benchmarks/dem_repose.py
 """
 from pathlib import Path
 
-import numpy as np
-
 from coupled_grate.bed.dem.feed import Feeder
 from coupled_grate.bed.dem.measures import heap_angle
 from coupled_grate.bed.dem.system import Material, ParticleSystem

@@ -1,6 +1,4 @@
 """DEM extreme cases: each stays stable (finite, bounded energy) or stops with a clear message."""
-import math
-
 import numpy as np
 import pytest
 
