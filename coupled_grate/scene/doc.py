@@ -46,8 +46,9 @@ def _table(cls, name, out, variant=""):
         t = hints[f.name]
         tables = _tables(t)
         for sub in tables:
-            model = dataclasses.fields(sub)[0]
-            tag = f" (model = \"{model.default}\")" if len(tables) > 1 else ""
+            first = dataclasses.fields(sub)[0]
+            tag = (f" ({first.name} = " + " / ".join(f'"{c}"' for c in first.metadata["choices"]) + ")"
+                   if len(tables) > 1 else "")
             subs.append((sub, f"{name}.{f.name}" if name else f.name, tag))
         if _table_array(t) is not None:
             subs.append((_table_array(t), f"[{name}.{f.name}]", variant))

@@ -94,14 +94,16 @@ def _table_array(ftype):
 
 
 def _pick(classes, table: dict, key: str):
-    """The class of a union whose `model` default is the table's `model` (default: the first)."""
+    """The class of a union chosen by the table's first key (`model` of a bed, `type` of a grate):
+    the class whose choices for that key hold the table's value (default: the first class)."""
     if len(classes) == 1:
         return classes[0]
-    models = {dataclasses.fields(c)[0].default: c for c in classes}
-    model = table.get("model", next(iter(models)))
+    tag = dataclasses.fields(classes[0])[0]
+    models = {m: c for c in classes for m in dataclasses.fields(c)[0].metadata["choices"]}
+    model = table.get(tag.name, tag.default)
     if model not in models:
         allowed = ", ".join(repr(m) for m in models)
-        raise _Invalid(_join(key, "model"), f"= {model!r} is not one of {allowed}")
+        raise _Invalid(_join(key, tag.name), f"= {model!r} is not one of {allowed}")
     return models[model]
 
 

@@ -128,10 +128,89 @@ class WallSection:
             yield f"{key}.length", "a stroke needs length, v_forward and v_return > 0"
 
 
+@dataclass(frozen=True, kw_only=True)
+class RollerGrateSection:
+    """The roller grate (Duesseldorf) of the dissertation's section 4-2 (bed/grates/roller.py)."""
+    type: str = param("roller", choices=("roller",), doc="grate type")
+    origin: tuple = param(unit="m", doc="centre of the first roll (x, y) in the domain")
+    rolls: int = param(6, lo=1, hi=100, doc="number of rolls")
+    radius: float = param(0.455, unit="m", lo=0.0, lo_open=True, doc="roll radius R")
+    gap: float = param(0.227, unit="m", lo=0.0, lo_open=True, doc="gap b between neighbouring rolls")
+    declination_deg: float = param(16.0, unit="deg", lo=0.0, hi=60.0, doc="declination of the roll line")
+    last_declination_deg: float = param(8.0, unit="deg", lo=0.0, hi=60.0, doc="declination between the last two rolls")
+    omega: float = param(0.02, unit="rad/s", lo=0.0, hi=10.0, doc="angular velocity of rolls 2.. (Table 4-1, read as rad/s)")
+    first_omega: float = param(0.025, unit="rad/s", lo=0.0, hi=10.0, doc="angular velocity of roll 1 (Table 4-1)")
+    bars: int = param(0, lo=0, hi=64, doc="radial bars on each roll (0: smooth rolls)")
+    bar_height: float = param(0.0, unit="m", lo=0.0, doc="height of the bars")
+    void_floor: bool = param(True, doc="close each gap with a level floor (the bed fills the voids)")
+    void_depth: float = param(0.0, unit="m", lo=0.0, doc="depth of that floor below the downstream roll's top (0: the roll radius)")
+    back_height: float = param(1.0, unit="m", lo=0.0, lo_open=True, doc="height of the back wall at the feed end")
+
+    def build(self):
+        from ..bed.grates.roller import roller_grate
+        return roller_grate(self.rolls, self.radius, self.gap, self.declination_deg, self.last_declination_deg,
+                            self.omega, self.first_omega, self.bars, self.bar_height, self.back_height,
+                            self.void_floor, *self.origin, void_depth=self.void_depth or None)[0]
+
+
+@dataclass(frozen=True, kw_only=True)
+class BarGrateSection:
+    """A reciprocating bar grate (bed/grates/bars.py): the dissertation's reverse-acting grate by default."""
+    type: str = param("reverse_acting", choices=("reverse_acting", "forward_acting"),
+                      doc="stroke against the bed's travel (Martin) or with it (Von Roll type)")
+    origin: tuple = param(unit="m", doc="feed end of the grate line (x, y) in the domain")
+    length: float = param(7.0, unit="m", lo=0.0, lo_open=True, doc="grate length along its line")
+    bars: int = param(15, lo=1, hi=200, doc="number of bars")
+    inclination_deg: float = param(26.0, unit="deg", lo=0.0, hi=60.0, doc="inclination of the grate line")
+    face_angle_deg: float = param(13.0, unit="deg", lo=0.0, hi=60.0, doc="angle of each bar's face to the grate line")
+    moving: tuple = param([2, 4, 6, 8, 10, 12, 14], unit="-", doc="numbers of the moving bars (1 at the feed end; Table 4-5)")
+    speeds: tuple = param([0.011, 0.011, 0.010, 0.010, 0.010, 0.005, 0.005], unit="m/s",
+                          doc="stroke speed of each moving bar (Table 4-5)")
+    stroke: float = param(0.42, unit="m", lo=0.0, lo_open=True, doc="stroke length")
+    strokes_per_hour: float = param(12.0, unit="1/h", lo=0.0, lo_open=True, hi=3600.0, doc="double strokes per hour (10-50)")
+    back_height: float = param(1.0, unit="m", lo=0.0, lo_open=True, doc="height of the back wall at the feed end")
+
+    def build(self):
+        from ..bed.grates.bars import bar_grate
+        return bar_grate(self.length, self.bars, self.inclination_deg, self.face_angle_deg,
+                         tuple(int(b) for b in self.moving), self.speeds, self.stroke, self.strokes_per_hour,
+                         "reverse" if self.type == "reverse_acting" else "forward", back_height=self.back_height,
+                         x0=self.origin[0], y0=self.origin[1])[0]
+
+
+@dataclass(frozen=True, kw_only=True)
+class VibratingGrateSection:
+    """The lab rig's vibrating plate (Sousa & Azevedo) on the DEM (bed/grates/vibrating.py)."""
+    type: str = param("vibrating", choices=("vibrating",), doc="grate type")
+    origin: tuple = param(unit="m", doc="upper end of the plate (x, y) in the domain")
+    length: float = param(0.5, unit="m", lo=0.0, lo_open=True, doc="plate length")
+    inclination_deg: float = param(20.0, unit="deg", lo=0.0, hi=60.0, doc="plate inclination")
+    radius: float = param(0.005, unit="m", lo=0.0, hi=0.1, doc="eccentric radius (0: a still plate)")
+    frequency: float = param(5.0, unit="1/s", lo=0.0, lo_open=True, hi=100.0, doc="eccentric speed (rev/s)")
+    period: float = param(60.0, unit="s", lo=0.0, lo_open=True, doc="schedule period")
+    on_time: float = param(1.0, unit="s", lo=0.0, lo_open=True, doc="vibration time in each period")
+    start: float = param(0.0, unit="s", lo=0.0, doc="time at which the first period begins")
+    cycles: int = param(0, lo=0, doc="number of periods with vibration (0: unlimited)")
+    back_height: float = param(0.3, unit="m", lo=0.0, lo_open=True, doc="height of the back wall")
+
+    def build(self):
+        from ..bed.grates.vibrating import vibrating_plate
+        return vibrating_plate(self.length, self.inclination_deg, self.radius, self.frequency, self.period,
+                               self.on_time, self.start, self.cycles, self.back_height, *self.origin)
+
+
 @dataclass(frozen=True)
 class LatticeSection:
-    """The DEM bed at t = 0: empty, or particles on a jittered square lattice."""
-    shape: str = param("empty", choices=("empty", "lattice"), doc="initial particles")
+    """The DEM bed at t = 0: empty, particles on a jittered square lattice, or a bed on the walls."""
+    shape: str = param("empty", choices=("empty", "lattice", "bed"),
+                       doc="initial particles ('bed': rows of `thickness` on the walls over x = region)")
+    region: tuple = param([0.0, 0.0], unit="m", doc="'bed': from x0 to x1 along the domain")
+    thickness: float = param(0.0, unit="m", lo=0.0, doc="'bed': height of the fill above the walls")
+    follow: float = param(0.0, unit="m", lo=0.0,
+                          doc="'bed': fill to thickness above the highest wall within +-follow (0: the wall under each particle)")
+    settle: float = param(0.0, unit="s", lo=0.0,
+                          doc="'bed': preparation before t = 0: the bed settles on the walls held still, speeds capped at settle_speed")
+    settle_speed: float = param(0.1, unit="m/s", lo=0.0, lo_open=True, doc="speed cap of the preparation")
     columns: int = param(1, lo=1, hi=100000, doc="lattice columns")
     rows: int = param(1, lo=1, hi=100000, doc="lattice rows")
     spacing: float = param(0.01, unit="m", lo=0.0, lo_open=True, doc="lattice spacing")
@@ -143,13 +222,26 @@ class LatticeSection:
 @dataclass(frozen=True, kw_only=True)
 class FeederSection:
     """A DEM feeder: particles of the size distribution inserted at a mass rate into a region."""
-    rate: float = param(0.0, unit="kg/s", lo=0.0, hi=1e4, doc="mass feed rate (0: none)")
+    rate: float = param(0.0, unit="kg/s", lo=0.0, hi=1e4, doc="mass feed rate of the slice (0: none, or from plant_rate)")
+    plant_rate: float = param(0.0, unit="kg/s", lo=0.0, hi=1e4,
+                              doc="a plant's feed rate, scaled to the slice by volume: rate = plant_rate / plant_bulk_density x bulk_density x slice_thickness / plant_width")
+    plant_bulk_density: float = param(173.2, unit="kg/m3", lo=1.0, doc="bulk density of the plant's fuel (MSW: 173.2, Tchobanoglous et al. 1993)")
+    plant_width: float = param(1.0, unit="m", lo=0.0, lo_open=True, doc="width of the plant's grate")
+    slice_thickness: float = param(0.0, unit="m", lo=0.0, doc="thickness of the simulated slice (for plant_rate)")
+    bulk_density: float = param(0.0, unit="kg/m3", lo=0.0, doc="bulk density of the simulated bed (for plant_rate)")
     region: tuple = param([0.0, 0.0, 0.0, 0.0], unit="m", doc="insertion region (x0, y0, x1, y1)")
     speed: tuple = param([0.0, 0.0], unit="m/s", doc="velocity of the inserted particles (vx, vy)")
     interval: float = param(0.01, unit="s", lo=0.0, lo_open=True, doc="time between insertions")
     start: float = param(0.0, unit="s", lo=0.0, doc="feeding starts")
     stop: float = param(1e30, unit="s", lo=0.0, doc="feeding stops")
     seed: int = param(1, lo=0, doc="random seed of sizes and positions")
+
+    @property
+    def slice_rate(self) -> float:
+        """The feed rate of the slice [kg/s]: `rate`, or the plant's by volume per width."""
+        if self.plant_rate > 0.0:
+            return self.plant_rate / self.plant_bulk_density * self.bulk_density * self.slice_thickness / self.plant_width
+        return self.rate
 
 
 @dataclass(frozen=True)
@@ -300,6 +392,7 @@ class DemBedSection:
     parallel: bool = param(False, doc="threaded force loop (repeatable for a given thread count; serial mode is bit for bit)")
     gravity: tuple = param([0.0, -9.81], unit="m/s2", doc="gravity (gx, gy)")
     walls: tuple[WallSection, ...] = param([], doc="[[bed.walls]]: walls beside the container's")
+    grate: RollerGrateSection | BarGrateSection | VibratingGrateSection | None = param(None, doc="[bed.grate]")
     initial: LatticeSection = section(LatticeSection)
     feeder: FeederSection = section(FeederSection)
     fluid: FluidSection = section(FluidSection)
@@ -318,7 +411,10 @@ class DemBedSection:
         if self.particles is not None:
             yield from self.particles.check()
         f, c = self.feeder, self.container
-        if f.rate > 0.0:
+        if f.plant_rate > 0.0 and (f.rate > 0.0 or f.slice_thickness <= 0.0 or f.bulk_density <= 0.0):
+            yield "bed.feeder.plant_rate", ("give either rate or plant_rate, and with plant_rate the "
+                                            "slice_thickness and bulk_density (both > 0)")
+        if f.slice_rate > 0.0:
             x0, y0, x1, y1 = (f.region + (0.0,) * 4)[:4]
             if len(f.region) != 4 or not (0.0 <= x0 < x1 <= c.length and 0.0 <= y0 < y1 <= c.height):
                 yield "bed.feeder.region", (f"= {list(f.region)}: the feed region (x0, y0, x1, y1) must lie "
@@ -329,11 +425,38 @@ class DemBedSection:
             yield "bed.gravity", f"must have 2 components (gx, gy), got {len(self.gravity)}"
         for k, wall in enumerate(self.walls):
             yield from wall.check(f"bed.walls[{k}]")
+        yield from self._check_grate()
         yield from self._check_lattice()
+
+    def _check_grate(self):
+        """The grate's builder accepts it and its walls lie inside the domain."""
+        if self.grate is None:
+            return
+        if len(self.grate.origin) != 2:
+            yield "bed.grate.origin", f"must have 2 components (x, y), got {len(self.grate.origin)}"
+            return
+        try:
+            walls = self.grate.build()
+        except ValueError as e:
+            yield "bed.grate", str(e)
+            return
+        c = self.container
+        for w in walls:
+            ax, ay, bx, by = w.geometry
+            pts = [(ax, ay), (bx, by)] if w.kind == 0 else [(ax - bx, ay - bx), (ax + bx, ay + bx)]
+            if any(not (0.0 <= px <= c.length and 0.0 <= py <= c.height) for px, py in pts):
+                yield "bed.grate.origin", (f"the grate reaches ({min(p[0] for p in pts):.3g}..{max(p[0] for p in pts):.3g}, "
+                                           f"{min(p[1] for p in pts):.3g}..{max(p[1] for p in pts):.3g}) m, outside the "
+                                           f"domain 0..{c.length} x 0..{c.height} m: move its origin or enlarge [bed.container]")
+                return
 
     def _check_lattice(self):
         """The initial lattice lies inside the box, and its particles cannot overlap."""
         ini, c = self.initial, self.container
+        if ini.shape == "bed" and (len(ini.region) != 2 or not 0.0 <= ini.region[0] < ini.region[1] <= c.length
+                                   or ini.thickness <= 0.0):
+            yield "bed.initial.region", (f"= {list(ini.region)} with thickness {ini.thickness}: a bed needs "
+                                         f"0 <= x0 < x1 <= {c.length} m and a thickness > 0")
         if ini.shape != "lattice":
             return
         from ..bed.dem.materials import resolve

@@ -11,9 +11,10 @@ from coupled_grate.bed.grates.roller import roller_grate
 def test_six_rolls_with_their_gaps_and_declinations_span_the_dissertations_grate():
     walls, c = roller_grate()
     assert len(c) == 6 and len(walls) == 12                      # back wall, six rolls, five void floors
-    for k, w in enumerate(walls[7:]):                            # each floor spans its gap at centre height
+    for k, w in enumerate(walls[7:]):               # each floor: level at the lower roll's centre, roll to roll
         (ax, ay), (bx, by) = w.geometry[:2], w.geometry[2:]
-        assert (ax - c[k][0], ay) == pytest.approx((0.455, c[k][1])) and (c[k + 1][0] - bx, by) == pytest.approx((0.455, c[k + 1][1]))
+        assert ay == by == pytest.approx(c[k + 1][1]) and c[k + 1][0] - bx == pytest.approx(0.455)
+        assert math.hypot(ax - c[k][0], ay - c[k][1]) == pytest.approx(0.455) and ax > c[k][0]
     c = np.array(c)
     d = np.diff(c, axis=0)
     np.testing.assert_allclose(np.hypot(d[:, 0], d[:, 1]) - 2 * 0.455, 0.227, rtol=1e-12)   # the gaps b

@@ -256,13 +256,14 @@ def _half_kick(fx, fy, tq, m, inertia, gx, gy, half_dt):
 
 
 @njit(cache=True)
-def _advance(close, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt, x_ref, y_ref, lim):
+def _advance(close, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt, x_ref, y_ref, lim, vmax):
     """One particle from the forces of the last step: the closing half kick of that step (if
     `close`), the opening half kick and drift of the next, and the velocities predicted at its
     end for the dashpots (with the half-step ones the damping would lag by dt / 2 and e_n be
     only first-order accurate in dt). Returns (x, y, vx, vy, w, predicted vx, vy, w, 1 if a
     velocity was not finite after the closing kick, 1 if it has moved more than sqrt(lim) since
-    the last list build)."""
+    the last list build). vmax > 0 caps the speed (only to prepare an initial bed, like LAMMPS'
+    fix nve/limit; 0 in every physical run)."""
     dvx, dvy, dw = _half_kick(fx, fy, tq, m, inertia, gx, gy, 0.5 * dt)
     if close:
         vx += dvx
@@ -272,6 +273,11 @@ def _advance(close, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt, x_ref, 
     vx += dvx
     vy += dvy
     w += dw
+    if vmax > 0.0:
+        speed = math.sqrt(vx * vx + vy * vy)
+        if speed > vmax:
+            vx *= vmax / speed
+            vy *= vmax / speed
     x += vx * dt
     y += vy * dt
     moved = 1 if (x - x_ref) * (x - x_ref) + (y - y_ref) * (y - y_ref) > lim else 0
@@ -279,28 +285,30 @@ def _advance(close, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt, x_ref, 
 
 
 @njit(cache=True)
-def advance_serial(n, close, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt, pvx, pvy, pw, x_ref, y_ref, lim):
+def advance_serial(n, close, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt, pvx, pvy, pw, x_ref, y_ref, lim,
+                   vmax):
     """`_advance` for every particle; returns (non-finite count, moved count)."""
     bad = 0
     moved = 0
     for i in range(n):
         x[i], y[i], vx[i], vy[i], w[i], pvx[i], pvy[i], pw[i], b, mv = _advance(
             close, x[i], y[i], vx[i], vy[i], w[i], fx[i], fy[i], tq[i], m[i], inertia[i], gx, gy, dt, x_ref[i],
-            y_ref[i], lim)
+            y_ref[i], lim, vmax)
         bad += b
         moved += mv
     return bad, moved
 
 
 @njit(cache=True, parallel=True)
-def advance_parallel(n, close, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt, pvx, pvy, pw, x_ref, y_ref, lim):
+def advance_parallel(n, close, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt, pvx, pvy, pw, x_ref, y_ref, lim,
+                     vmax):
     """The same over the threads (each particle alone: the same numbers as the serial pass)."""
     bad = 0
     moved = 0
     for i in prange(n):
         x[i], y[i], vx[i], vy[i], w[i], pvx[i], pvy[i], pw[i], b, mv = _advance(
             close, x[i], y[i], vx[i], vy[i], w[i], fx[i], fy[i], tq[i], m[i], inertia[i], gx, gy, dt, x_ref[i],
-            y_ref[i], lim)
+            y_ref[i], lim, vmax)
         bad += b
         moved += mv
     return bad, moved
@@ -361,13 +369,14 @@ def make_cells(box, r, skin, max_cells):
 @njit(cache=True)
 def run_steps(n_steps, step0, resume, n, x, y, vx, vy, w, r, m, inertia, pid, cells, lists, old, prev,
               x_ref, y_ref, walls_ref, fx, fy, tq, logs, walls, wall_base, wall_law, wall_par, skin, mat,
-              gx, gy, dt, pvx, pvy, pw, fluid, rho_p):
+              gx, gy, dt, pvx, pvy, pw, fluid, rho_p, vmax):
     """n_steps of velocity Verlet from step index step0 (the forces of the last step are in fx, fy,
     tq on entry and exit; the walls are placed by their laws at each step's end time); the lists
     are rebuilt once a particle or a wall has moved more than skin / 2. cells = (head, nxt, x0,
     y0, size, ncx, ncy); lists = (start, nidx, nkey, nxi, ngam); old = (old_start, old_key,
     old_xi); logs = (log_j, log_f): one row per thread, more than one row for the parallel passes.
-    resume: the first step's drift and list build are already done (after an OVERFLOW). Returns
+    resume: the first step's drift and list build are already done (after an OVERFLOW); vmax > 0:
+    speeds capped (preparing an initial bed only). Returns
     (status, steps completed, list builds, entries needed or deep contacts). TOO_DEEP stops the
     run mid-step: a contact deeper than its smaller radius is beyond what the model represents."""
     head, nxt, x0, y0, size, ncx, ncy = cells
@@ -381,10 +390,10 @@ def run_steps(n_steps, step0, resume, n, x, y, vx, vy, w, r, m, inertia, pid, ce
         if not (resume and step == 0):
             if parallel:
                 bad, moved = advance_parallel(n, step > 0, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt,
-                                              pvx, pvy, pw, x_ref, y_ref, lim)
+                                              pvx, pvy, pw, x_ref, y_ref, lim, vmax)
             else:
                 bad, moved = advance_serial(n, step > 0, x, y, vx, vy, w, fx, fy, tq, m, inertia, gx, gy, dt,
-                                            pvx, pvy, pw, x_ref, y_ref, lim)
+                                            pvx, pvy, pw, x_ref, y_ref, lim, vmax)
             if bad:
                 return NONFINITE, step, builds, 0
             place_walls((step0 + step + 1) * dt, wall_base, wall_law, wall_par, walls)

@@ -15,6 +15,7 @@ import numpy as np
 from ...core.diagnostics import NumericalFailure
 from .. import mixing
 from .feed import Feeder
+from .fill import bed_on_walls
 from .materials import particle_mass, resolve, shortest_contact_time
 from .system import Material, ParticleSystem
 from .walls import Wall
@@ -58,12 +59,18 @@ def size_classes(particles):
     return d, p / p.sum(), m
 
 
-def lattice(initial, particles):
-    """Centres and radii [m] of the initial lattice (empty: none), sizes drawn by number."""
+def initial_particles(initial, particles, walls):
+    """Centres and radii [m] of the initial bed: none, a lattice, or a bed laid on the walls;
+    sizes drawn by number from the distribution."""
     if initial.shape == "empty":
         return np.zeros(0), np.zeros(0), np.zeros(0)
     rng = np.random.default_rng(initial.seed)
     d, p, _ = size_classes(particles)
+    if initial.shape == "bed":
+        def radii_of(n, g):
+            return 0.5 * d[g.choice(len(d), size=n, p=p)]
+        return bed_on_walls(walls, initial.region[0], initial.region[1], initial.thickness, radii_of, rng,
+                            initial.jitter, initial.follow)
     gx, gy = np.meshgrid(initial.origin[0] + initial.spacing * np.arange(initial.columns),
                          initial.origin[1] + initial.spacing * np.arange(initial.rows))
     n = gx.size
@@ -90,6 +97,20 @@ def mixing_outputs(x, y, vx, vy, r, centres, classes, settings):
     return {"p_x": px, "p_y": py, "p": p, "class_depth": dl}
 
 
+def settled(x, y, r, particles, pp, pw, box, walls, gravity, dt, duration, speed):
+    """Positions and radii after `duration` [s] of settling on the walls held at their t = 0
+    places with speeds capped at `speed` [m/s] (the preparation of an initial bed: a deposited bed
+    that would collapse at free-fall speeds onto soft springs comes to rest gently); particles that
+    leave the box are dropped."""
+    still = [Wall(w.kind, w.geometry, "fixed") for w in walls]
+    s = ParticleSystem(x, y, r, particles.density, pp=pp, pw=pw, box=box, walls=still, gravity=gravity, dt=dt,
+                       shape=particles.shape, thickness=particles.thickness or None)
+    s.speed_limit = speed
+    s.step(int(round(duration / dt)))
+    s.remove_outside()
+    return s.x, s.y, s.r
+
+
 class DemBed:
     """The soft-sphere DEM bed of the dissertation (section 4.1) in a box, with a feeder."""
 
@@ -101,21 +122,31 @@ class DemBed:
         self.spec, self.container = particles, bed.container
         c = bed.container
         self.box = (0.0, 0.0, c.length, c.height)
-        x, y, r = lattice(bed.initial, particles)
+        self.dt = float(dt) if dt > 0.0 else bed.dt_safety * shortest_contact_time(particles, pp, pw)
+        walls = container_walls(c) + [scene_wall(w) for w in bed.walls]
+        if bed.grate is not None:
+            walls += bed.grate.build()
+        x, y, r = initial_particles(bed.initial, particles, walls)
+        ini = bed.initial
+        if ini.shape == "bed" and ini.settle > 0.0:
+            try:
+                x, y, r = settled(x, y, r, particles, material(pp), material(pw), self.box, walls,
+                                  tuple(bed.gravity), self.dt, ini.settle, ini.settle_speed)
+            except RuntimeError as e:
+                raise NumericalFailure(f"DEM bed, preparing the initial bed: {e}") from None
         d_min = min(particles.diameters)
         f = bed.fluid
         fluid = (f.density, f.velocity[0], f.velocity[1], f.drag_coefficient) if f.density > 0.0 else None
-        self.dt = float(dt) if dt > 0.0 else bed.dt_safety * shortest_contact_time(particles, pp, pw)
         self.system = ParticleSystem(
             x, y, r, particles.density, pp=material(pp), pw=material(pw), box=self.box,
-            walls=container_walls(c) + [scene_wall(w) for w in bed.walls], gravity=tuple(bed.gravity), dt=self.dt, skin=bed.skin or 0.2 * d_min,
+            walls=walls, gravity=tuple(bed.gravity), dt=self.dt, skin=bed.skin or 0.2 * d_min,
             parallel=bed.parallel, shape=particles.shape, thickness=particles.thickness or None, fluid=fluid)
         self.initial_mass = float(self.system.m.sum())
         fd = bed.feeder
         self.feeder = None
-        if fd.rate > 0.0:
+        if fd.slice_rate > 0.0:
             d, p, m = size_classes(particles)
-            self.feeder = Feeder(fd.region, fd.rate, d, p, particles.density, basis="number", seed=fd.seed,
+            self.feeder = Feeder(fd.region, fd.slice_rate, d, p, particles.density, basis="number", seed=fd.seed,
                                  velocity=fd.speed, start=fd.start, stop=fd.stop, masses=m)
         self.feed_every = max(1, int(round(fd.interval / self.dt)))
         self.mixing = mixing_settings(bed.mixing, particles, c.length)

@@ -89,6 +89,7 @@ class ParticleSystem:
             raise ValueError(f"dt = {self.dt:.3g} s exceeds the stability limit of the contacts: "
                              f"allowed dt <= t_n / 5 = {0.2 * self.t_n:.3g} s (Eq. 4-13)")
         self.parallel = parallel
+        self.speed_limit = 0.0                     # > 0 only while preparing an initial bed [m/s]
         self.logs = (np.zeros((1, 0), np.int64), np.zeros((1, 0, 3)))   # per-thread reaction logs
         self.steps = 0
         self.builds = 0
@@ -265,7 +266,7 @@ class ParticleSystem:
                 (self.start, self.nidx, self.nkey, self.nxi, self.ngam), (self.old_start, self.old_key, self.old_xi),
                 np.arange(self.n), self.x_ref, self.y_ref, self.walls_ref, self.fx, self.fy, self.tq, self.logs,
                 self.walls, self.wall_base, self.wall_law, self.wall_par, self.skin, self.mat, self.gx, self.gy,
-                self.dt, self.pvx, self.pvy, self.pw_, self.fluid, self.rho)
+                self.dt, self.pvx, self.pvy, self.pw_, self.fluid, self.rho, self.speed_limit)
             self.steps += done
             self.builds += builds
             n_steps -= done

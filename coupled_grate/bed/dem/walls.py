@@ -7,7 +7,13 @@ A wall's geometry at t = 0 (its base) and its law give, at any t, its position a
 - `oscillate`: displacement a sin(2 pi f t + phase) along (ax, ay) [m], f [1/s];
 - `stroke`: along the unit direction (ux, uy), forward over `length` [m] at `v_forward`, a dwell,
   back at `v_return`, a dwell [m/s, s] (reciprocating grate bars);
-- `rotate`: about the pivot (px, py) [m] at omega [rad/s] (rolls of a roller grate, about their axis).
+- `rotate`: about the pivot (px, py) [m] at omega [rad/s] (rolls of a roller grate, about their axis);
+- `vibrate`: an eccentric of radius r [m] at f [rev/s] shaking the wall along the unit direction
+  (nx, ny), switched on by the schedule of grates/vibrating.py (period, on_time, start, cycles):
+  displacement r sin(2 pi f t'), t' the time since it was switched on, so the wall's acceleration
+  is the continuum model's a_v = r (2 pi f)^2 sin(2 pi f t') away from the bed (Sousa & Azevedo).
+  Switching on, its velocity jumps from 0 to 2 pi f r, as an eccentric engaged at speed would;
+  with f on_time a whole number it switches off at rest in its place.
 
 The compiled state (`place_walls`) is one row per wall: kind (0 segment, 1 circle), the two end
 points (a circle: centre, radius), the velocity of translation, omega and the pivot, so that the
@@ -20,9 +26,13 @@ import math
 import numpy as np
 from numba import njit
 
+from ..grates.vibrating import time_switched_on
+
 SEGMENT, CIRCLE = 0, 1
-FIXED, TRANSLATE, OSCILLATE, STROKE, ROTATE = 0, 1, 2, 3, 4
-LAWS = {"fixed": FIXED, "translate": TRANSLATE, "oscillate": OSCILLATE, "stroke": STROKE, "rotate": ROTATE}
+FIXED, TRANSLATE, OSCILLATE, STROKE, ROTATE, VIBRATE = 0, 1, 2, 3, 4, 5
+LAWS = {"fixed": FIXED, "translate": TRANSLATE, "oscillate": OSCILLATE, "stroke": STROKE, "rotate": ROTATE,
+        "vibrate": VIBRATE}
+N_PARAMETERS = 8
 # state columns
 KIND, AX, AY, BX, BY, VX, VY, OMEGA, PX, PY = range(10)
 N_COLUMNS = 10
@@ -53,25 +63,32 @@ class Wall:
         p = self.params
         try:
             if self.law == "translate":
-                return [p["vx"], p["vy"], 0, 0, 0, 0]
-            if self.law == "oscillate":
-                return [p["ax"], p["ay"], p["frequency"], p.get("phase", 0.0), 0, 0]
-            if self.law == "stroke":
+                par = [p["vx"], p["vy"]]
+            elif self.law == "oscillate":
+                par = [p["ax"], p["ay"], p["frequency"], p.get("phase", 0.0)]
+            elif self.law == "stroke":
                 ux, uy = p["direction"]
                 norm = math.hypot(ux, uy)
-                return [ux / norm, uy / norm, p["length"], p["v_forward"], p["v_return"], p.get("dwell", 0.0)]
-            if self.law == "rotate":
-                return [p["px"], p["py"], p["omega"], 0, 0, 0]
+                par = [ux / norm, uy / norm, p["length"], p["v_forward"], p["v_return"], p.get("dwell", 0.0)]
+            elif self.law == "rotate":
+                par = [p["px"], p["py"], p["omega"]]
+            elif self.law == "vibrate":
+                ux, uy = p["direction"]
+                norm = math.hypot(ux, uy)
+                par = [ux / norm, uy / norm, p["radius"], p["frequency"], p["period"], p["on_time"],
+                       p.get("start", 0.0), p.get("cycles", 0)]
+            else:
+                par = []
         except KeyError as e:
             raise ValueError(f"wall law {self.law!r} needs parameter {e.args[0]!r}") from None
-        return [0.0] * 6
+        return par + [0.0] * (N_PARAMETERS - len(par))
 
 
 def wall_arrays(walls):
-    """(base (nw, 5), law (nw,), par (nw, 6)) of a list of Wall."""
+    """(base (nw, 5), law (nw,), par (nw, N_PARAMETERS)) of a list of Wall."""
     base = np.array([[w.kind, *w.geometry] for w in walls], float).reshape(-1, 5)
     law = np.array([LAWS[w.law] for w in walls], np.int64)
-    par = np.array([w.par for w in walls], float).reshape(-1, 6)
+    par = np.array([w.par for w in walls], float).reshape(-1, N_PARAMETERS)
     return base, law, par
 
 
@@ -109,6 +126,13 @@ def place_walls(t, base, law, par, state):
         elif lw == STROKE:
             s, v = _stroke(t, par[k, 2], par[k, 3], par[k, 4], par[k, 5])
             dx, dy, vx, vy = par[k, 0] * s, par[k, 1] * s, par[k, 0] * v, par[k, 1] * v
+        elif lw == VIBRATE:
+            tp = time_switched_on(t, par[k, 4], par[k, 5], par[k, 6], par[k, 7])
+            if tp >= 0.0:
+                w = 2.0 * math.pi * par[k, 3]
+                sn, cs = math.sin(w * tp), math.cos(w * tp)
+                dx, dy = par[k, 0] * par[k, 2] * sn, par[k, 1] * par[k, 2] * sn
+                vx, vy = par[k, 0] * par[k, 2] * w * cs, par[k, 1] * par[k, 2] * w * cs
         elif lw == ROTATE:
             px, py, omega = par[k, 0], par[k, 1], par[k, 2]
             c, sn = math.cos(omega * t), math.sin(omega * t)

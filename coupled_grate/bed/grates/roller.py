@@ -15,8 +15,11 @@ above the first roll (its top, up to `back_height`).
 
 Below the gaps: the dissertation does not say what closes a gap of 0.227 m, wider than every
 particle of Table 4-4, yet finds the bed's vortices "in the void spaces between the rolls". By
-default (`void_floor`) a fixed segment joins neighbouring rolls at the height of their centres, so
-the voids above it fill with fuel instead of letting it fall through the grate.
+default (`void_floor`) a fixed, level segment closes each gap at the height of the downstream
+roll's centre (from the upstream roll's surface at that height to the downstream roll's side), so
+the voids above it fill with fuel instead of letting it fall through the grate. (A floor joining
+the two centres would be a ramp of over 50 deg on a 16 deg grate, down which a filled void
+avalanches.)
 """
 from __future__ import annotations
 
@@ -39,11 +42,12 @@ def roll_centres(n, radius, gap, declination_deg, last_declination_deg, x0=0.0, 
 
 def roller_grate(n=6, radius=0.455, gap=0.227, declination_deg=16.0, last_declination_deg=8.0,
                  omega=0.02, first_omega=0.025, bars=0, bar_height=0.0, back_height=1.0, void_floor=True,
-                 x0=0.0, y0=0.0):
+                 x0=0.0, y0=0.0, void_depth=None):
     """(walls, centres): circles turning at -omega [rad/s] about their centres (clockwise: the top
     moves downstream; roll 1 at -first_omega), `bars` radial ribs of `bar_height` [m] per roll
-    turning with it, the back wall, and (void_floor) a fixed segment across each gap at the rolls'
-    centre height. ValueError for a geometry that cannot work."""
+    turning with it, the back wall, and (void_floor) a level segment across each gap, `void_depth`
+    [m] below the downstream roll's top (default R: at its centre height). ValueError for a
+    geometry that cannot work."""
     if n < 1 or radius <= 0.0:
         raise ValueError(f"roller grate: {n} rolls of radius {radius} m: need n >= 1 and radius > 0")
     if gap <= 0.0:
@@ -63,6 +67,13 @@ def roller_grate(n=6, radius=0.455, gap=0.227, declination_deg=16.0, last_declin
                                       (cx + (radius + bar_height) * c, cy + (radius + bar_height) * s),
                                       "rotate", px=cx, py=cy, omega=w))
     if void_floor:
+        depth = radius if void_depth is None else void_depth
         for (ax, ay), (bx, by) in zip(centres[:-1], centres[1:]):
-            walls.append(Wall.segment((ax + radius, ay), (bx - radius, by), "fixed"))
+            level = by + radius - depth                 # the floor's height
+            up, down = level - ay, level - by           # relative to the two centres
+            if not (abs(up) < radius and 0.0 < depth <= 2.0 * radius):
+                raise ValueError(f"roller grate: a void floor {depth:.3g} m below the roll tops does not meet "
+                                 f"the upper roll (centres {ay - by:.3g} m apart in height, radius {radius} m)")
+            walls.append(Wall.segment((ax + math.sqrt(radius * radius - up * up), level),
+                                      (bx - math.sqrt(radius * radius - down * down), level), "fixed"))
     return walls, centres

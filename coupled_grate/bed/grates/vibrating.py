@@ -21,15 +21,22 @@ LAWS = {"none": LAW_NONE, "eccentric": LAW_ECCENTRIC}
 
 
 @njit(cache=True)
-def vibration_acceleration(t, law, radius, frequency, period, on_time, start, cycles):
-    """a_v(t) [m/s2] normal to the grate (positive away from the bed, pressing it on the grate)."""
-    if law == LAW_NONE or t < start:
-        return 0.0
+def time_switched_on(t, period, on_time, start, cycles):
+    """t' [s], the time since the vibration was last switched on, or -1 while it is off."""
+    if t < start:
+        return -1.0
     k = math.floor((t - start) / period)
     if cycles > 0 and k >= cycles:
-        return 0.0
+        return -1.0
     tp = t - start - k * period
-    if tp >= on_time:
+    return tp if tp < on_time else -1.0
+
+
+@njit(cache=True)
+def vibration_acceleration(t, law, radius, frequency, period, on_time, start, cycles):
+    """a_v(t) [m/s2] normal to the grate (positive away from the bed, pressing it on the grate)."""
+    tp = time_switched_on(t, period, on_time, start, cycles)
+    if law == LAW_NONE or tp < 0.0:
         return 0.0
     w = 2.0 * math.pi * frequency
     return radius * w * w * math.sin(w * tp)
@@ -72,3 +79,20 @@ class VibrationSchedule:
             n = min(n, self.cycles)
         edges = self.start + self.period * np.arange(n + 1)
         return edges[edges <= t_end + 1e-12]
+
+
+def vibrating_plate(length=0.5, inclination_deg=20.0, radius=0.005, frequency=5.0, period=60.0, on_time=1.0,
+                    start=0.0, cycles=0, back_height=0.3, x0=0.0, y0=0.0):
+    """The lab grate on the DEM: a plate of `length` [m] declining at `inclination` from (x0, y0),
+    and a back wall at its upper end, both shaken normal to the plate by the eccentric (wall law
+    'vibrate', dem/walls.py) on the schedule of the continuum model's [grate.vibration]. Returns
+    the walls."""
+    from ..dem.walls import Wall
+    th = math.radians(inclination_deg)
+    end = (x0 + length * math.cos(th), y0 - length * math.sin(th))
+    shake = dict(direction=(math.sin(th), math.cos(th)), radius=radius, frequency=frequency, period=period,
+                 on_time=on_time, start=start, cycles=cycles)
+    law = "vibrate" if radius > 0.0 else "fixed"
+    params = shake if radius > 0.0 else {}
+    return [Wall.segment((x0, y0 + back_height), (x0, y0), law, **params),
+            Wall.segment((x0, y0), end, law, **params)]
