@@ -13,8 +13,11 @@ from .common import has_vibration
 def _figures(run):
     """(plot function, applies) in the order the figures are written."""
     if run.has_particles:
+        from .mixing import plot_class_depths, plot_mixing_along_grate
         from .particles import plot_dem_history, plot_particle_snapshots
-        return [(plot_particle_snapshots, True), (plot_dem_history, True)]
+        several = len(run.time) >= 4
+        return [(plot_particle_snapshots, True), (plot_dem_history, True),
+                (plot_mixing_along_grate, several), (plot_class_depths, several and len(run.grid["classes"]) > 1)]
     from .balance import cycle_balance, plot_bed_mass, plot_inlet_outlet_per_cycle
     from .fields import plot_fill_final
     from .profiles import plot_surface_during_vibration, plot_surface_profiles
