@@ -3,8 +3,6 @@ parameters P_x^t, P_y^t, P^t along the grate, the vertical mixing M^t(x), and th
 normalised depth D^L of each size class over time."""
 from __future__ import annotations
 
-import numpy as np
-
 from .common import new_figure, save
 
 

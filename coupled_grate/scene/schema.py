@@ -200,7 +200,7 @@ class VibratingGrateSection:
 
 
 @dataclass(frozen=True)
-class LatticeSection:
+class DemInitialSection:
     """The DEM bed at t = 0: empty, particles on a jittered square lattice, or a bed on the walls."""
     shape: str = param("empty", choices=("empty", "lattice", "bed"),
                        doc="initial particles ('bed': rows of `thickness` on the walls over x = region)")
@@ -393,7 +393,7 @@ class DemBedSection:
     gravity: tuple = param([0.0, -9.81], unit="m/s2", doc="gravity (gx, gy)")
     walls: tuple[WallSection, ...] = param([], doc="[[bed.walls]]: walls beside the container's")
     grate: RollerGrateSection | BarGrateSection | VibratingGrateSection | None = param(None, doc="[bed.grate]")
-    initial: LatticeSection = section(LatticeSection)
+    initial: DemInitialSection = section(DemInitialSection)
     feeder: FeederSection = section(FeederSection)
     fluid: FluidSection = section(FluidSection)
     mixing: MixingSection = section(MixingSection)

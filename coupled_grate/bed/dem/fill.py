@@ -1,6 +1,7 @@
-"""An initial bed laid on the walls by random sequential deposition over a stretch of the domain, following the
-surface of whatever walls lie below (a grate's rolls, bars or plate), each particle clear of every
-wall and of its neighbours, so that the bed settles from a few millimetres instead of falling.
+"""An initial bed laid on the walls by random sequential deposition over a stretch of the domain,
+following the surface of whatever walls lie below (a grate's rolls, bars or plate), each particle
+clear of every wall and of its neighbours. Such a bed is loose: the scene's preparation (`settle`, model.py) lets
+it come to rest before t = 0.
 """
 from __future__ import annotations
 
@@ -66,14 +67,13 @@ def resting_height(walls, x, r):
     return best
 
 
-def bed_on_walls(walls, x0, x1, thickness, radii_of, rng, jitter=0.0, follow=0.0, tries=500):
+def bed_on_walls(walls, x0, x1, thickness, radii_of, rng, follow=0.0, tries=500):
     """Centres and radii [m] of a bed over x0..x1 built by random sequential deposition: each
     particle (radius drawn by radii_of(1, rng)) is dropped at a random x and stops where it first
     touches a wall or a particle already placed, so the bed is dense and settles by millimetres
     instead of collapsing. Filling stops once `tries` drops in a row would rest above the level
     `thickness` [m] over the highest wall within +-follow [m] of them (0: the wall under them; a
-    roll pitch: a level bed over the rolls that fills the voids between them). `jitter` is unused
-    (kept for the lattice's signature)."""
+    roll pitch: a level bed over the rolls that fills the voids between them)."""
     fine = np.arange(x0 - follow, x1 + follow + 1e-3, 1e-3)
     tops = wall_top(walls, fine)
     xs, ys, rs = [], [], []

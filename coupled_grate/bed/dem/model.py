@@ -70,7 +70,7 @@ def initial_particles(initial, particles, walls):
         def radii_of(n, g):
             return 0.5 * d[g.choice(len(d), size=n, p=p)]
         return bed_on_walls(walls, initial.region[0], initial.region[1], initial.thickness, radii_of, rng,
-                            initial.jitter, initial.follow)
+                            initial.follow)
     gx, gy = np.meshgrid(initial.origin[0] + initial.spacing * np.arange(initial.columns),
                          initial.origin[1] + initial.spacing * np.arange(initial.rows))
     n = gx.size
