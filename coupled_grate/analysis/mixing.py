@@ -18,7 +18,7 @@ from ..core.diagnostics import InputError
 def run_mixing(run, t1=None, t2=None):
     """{name: array} of a DEM run over the records with t1 <= t <= t2 (default: all): per record
     p_x, p_y, p (bins x) and class_depth (classes); P_x, P_y, P (time averages), M (vertical
-    mixing), and per class the residence times' n, mean, std."""
+    mixing), and per class the residence times' n, mean, std and histogram (common edges)."""
     if not run.has_particles:
         raise InputError(f"{run.path}: holds no particle records (not a DEM run)")
     settings = tuple(float(v) for v in run.grid_attrs["mixing"])
@@ -44,7 +44,9 @@ def run_mixing(run, t1=None, t2=None):
     rtd = mixing.residence_times(run.logs.get("outflow", np.zeros((0, 5))), classes)
     out.update(residence_n=np.array([rtd[float(c)]["n"] for c in classes]),
                residence_mean=np.array([rtd[float(c)]["mean"] for c in classes]),
-               residence_std=np.array([rtd[float(c)]["std"] for c in classes]))
+               residence_std=np.array([rtd[float(c)]["std"] for c in classes]),
+               residence_histogram=np.array([rtd[float(c)]["histogram"] for c in classes]),
+               residence_edges=rtd[float(classes[0])]["edges"])
     return out
 
 
