@@ -45,7 +45,7 @@ def test_dem_run_file_holds_every_particle_of_every_record_and_an_xdmf_that_poin
             assert names == {"vx", "vy", "omega", "radius", "id", "birth"}
     figures = cli("plot", out, "--out", tmp_path / "figs")
     assert figures.returncode == 0, figures.stderr
-    assert {p.split("/")[-1] for p in figures.stdout.split()} == {"particles.png", "dem_history.png"}
+    assert {p.split("/")[-1] for p in figures.stdout.split()} == {"particles.png", "dem_history.png", "mixing_along_grate.png"}
 
 
 def test_dem_restart_with_feeding_and_outflow_is_bit_for_bit(write_scene, tmp_path):
