@@ -168,3 +168,28 @@ def test_eq_4_11_reproduces_table_4_3_ratio():
     materials (its Table 4-2's E and G would imply nu = 0.67, impossible for an isotropic solid)."""
     from coupled_grate.bed.dem.contact import stiffness_ratio
     assert stiffness_ratio(0.23, 3e6, 0.23, 3e6) == pytest.approx(0.87, abs=0.002)
+
+
+def test_a_parallel_run_restarted_from_its_state_continues_bit_for_bit():
+    """Threads sum fixed blocks in a fixed order: state() and restore() mid-run give the same run
+    for the same thread count."""
+    import numba
+    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+    rng = np.random.default_rng(6)
+    mat = Material(1000.0, 0.5, 0.5, gamma_t_ratio=0.5)
+    gx, gy = np.meshgrid(0.02 + 0.0125 * np.arange(20), 0.02 + 0.0125 * np.arange(20))
+    x = gx.ravel() + rng.uniform(-0.0015, 0.0015, 400)
+    y = gy.ravel() + rng.uniform(-0.0015, 0.0015, 400)
+    walls = [(0.0, 0.0, 0.3, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.6, 0.0, 0.0), (0.3, 0.0, 0.3, 0.6, 0.0, 0.0)]
+
+    def make():
+        return ParticleSystem(x, y, 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.3, 0.6), walls=walls,
+                              parallel=True)
+    whole, first = make(), make()
+    whole.step(6000)
+    first.step(3000)
+    second = make()
+    second.restore(first.state())
+    second.step(3000)
+    for name in ("x", "y", "vx", "vy", "w"):
+        assert np.array_equal(getattr(whole, name), getattr(second, name))
