@@ -48,11 +48,13 @@ def test_dem_run_file_holds_every_particle_of_every_record_and_an_xdmf_that_poin
     assert {p.split("/")[-1] for p in figures.stdout.split()} == {"particles.png", "dem_history.png", "mixing_along_grate.png"}
 
 
-def test_dem_restart_with_feeding_and_outflow_is_bit_for_bit(write_scene, tmp_path):
+@pytest.mark.parametrize("parallel", ["false", "true"])
+def test_dem_restart_with_feeding_and_outflow_is_bit_for_bit(write_scene, tmp_path, parallel):
     """A small bed on a short open floor, fed from above: particles spill over its ends;
     the run restarted from its mid-way checkpoint ends in the state of the uninterrupted one,
     feeder random state, outflow log and springs included."""
-    changes = dict(bed__container__length=0.12, bed__container__height=0.5, bed__container__walls='"floor"',
+    changes = dict(bed__parallel=parallel, bed__container__length=0.12, bed__container__height=0.5,
+                   bed__container__walls='"floor"',
                    bed__initial__columns=8, bed__initial__rows=4, bed__feeder__rate=0.05,
                    bed__feeder__region="[0.02, 0.15, 0.1, 0.25]", output__interval=0.1,
                    output__checkpoint_interval=0.4)
