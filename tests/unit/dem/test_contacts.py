@@ -129,23 +129,29 @@ def test_a_spinning_sphere_reaches_the_rolling_velocity():
     assert s.vx[0] == pytest.approx(-s.w[0] * r, rel=0.01)   # rolling: no slip at the contact
 
 
-def test_parallel_runs_repeat_bit_for_bit_and_equal_the_serial_run_to_round_off():
-    """Each thread sums a fixed block of owners into its own buffer and the buffers are added in
-    order: two parallel runs are identical; the serial run sums in another order, so the two agree
-    to round-off (1e-16 per step, grown by the bed's chaos to well under 1e-9 m in 3000 steps, as the
-    lattice falls onto the floor)."""
+def jittered_grid(parallel, seed=5):
+    """400 spheres of 4 mm on a jittered 20 x 20 grid in a 0.3 m bin, falling onto its floor; the
+    threaded mode on (up to) 2 threads."""
     import numba
-    rng = np.random.default_rng(5)
+    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+    rng = np.random.default_rng(seed)
     mat = Material(1000.0, 0.5, 0.5, gamma_t_ratio=0.5)
     gx, gy = np.meshgrid(0.02 + 0.0125 * np.arange(20), 0.02 + 0.0125 * np.arange(20))
     x = gx.ravel() + rng.uniform(-0.0015, 0.0015, 400)
     y = gy.ravel() + rng.uniform(-0.0015, 0.0015, 400)
     walls = [(0.0, 0.0, 0.3, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.6, 0.0, 0.0), (0.3, 0.0, 0.3, 0.6, 0.0, 0.0)]
-    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+    return ParticleSystem(x, y, 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.3, 0.6), walls=walls,
+                          parallel=parallel)
+
+
+def test_parallel_runs_repeat_bit_for_bit_and_equal_the_serial_run_to_round_off():
+    """Each thread sums a fixed block of owners into its own buffer and the buffers are added in
+    order: two parallel runs are identical; the serial run sums in another order, so the two agree
+    to round-off (1e-16 per step, grown by the bed's chaos to well under 1e-9 m in 3000 steps, as the
+    lattice falls onto the floor)."""
     runs = []
     for parallel in (False, True, True):
-        s = ParticleSystem(x, y, 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.3, 0.6), walls=walls,
-                           parallel=parallel)
+        s = jittered_grid(parallel)
         s.step(3000)
         runs.append((s.x.copy(), s.y.copy(), s.vx.copy(), s.w.copy()))
     for a, b in zip(runs[1], runs[2]):
@@ -173,22 +179,9 @@ def test_eq_4_11_reproduces_table_4_3_ratio():
 def test_a_parallel_run_restarted_from_its_state_continues_bit_for_bit():
     """Threads sum fixed blocks in a fixed order: state() and restore() mid-run give the same run
     for the same thread count."""
-    import numba
-    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-    rng = np.random.default_rng(6)
-    mat = Material(1000.0, 0.5, 0.5, gamma_t_ratio=0.5)
-    gx, gy = np.meshgrid(0.02 + 0.0125 * np.arange(20), 0.02 + 0.0125 * np.arange(20))
-    x = gx.ravel() + rng.uniform(-0.0015, 0.0015, 400)
-    y = gy.ravel() + rng.uniform(-0.0015, 0.0015, 400)
-    walls = [(0.0, 0.0, 0.3, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.6, 0.0, 0.0), (0.3, 0.0, 0.3, 0.6, 0.0, 0.0)]
-
-    def make():
-        return ParticleSystem(x, y, 0.004, 700.0, pp=mat, pw=mat, box=(0.0, 0.0, 0.3, 0.6), walls=walls,
-                              parallel=True)
-    whole, first = make(), make()
+    whole, first, second = (jittered_grid(True, seed=6) for _ in range(3))
     whole.step(6000)
     first.step(3000)
-    second = make()
     second.restore(first.state())
     second.step(3000)
     for name in ("x", "y", "vx", "vy", "w"):
