@@ -150,6 +150,8 @@ class DemBed:
                                  velocity=fd.speed, start=fd.start, stop=fd.stop, masses=m)
         self.feed_every = max(1, int(round(fd.interval / self.dt)))
         self.mixing = mixing_settings(bed.mixing, particles, c.length)
+        bins = max(1, int(c.length / (2.0 * max(particles.diameters))))
+        self.edges = np.linspace(0.0, c.length, bins + 1)      # the grid's bins along x [m]
 
     # ---------------------------------------------------------------- time
     @property
@@ -196,9 +198,10 @@ class DemBed:
         touch = delta > 0.0
         return i[touch], j[touch], delta[touch]
 
-    def max_overlap(self) -> float:
-        """The largest particle overlap relative to the smaller radius of its pair."""
-        i, j, delta = self.contacts()
+    def max_overlap(self, contacts=None) -> float:
+        """The largest particle overlap relative to the smaller radius of its pair (`contacts`:
+        those of `contacts()`, if already at hand)."""
+        i, j, delta = self.contacts() if contacts is None else contacts
         if len(delta) == 0:
             return 0.0
         return float(np.max(delta / np.minimum(self.system.r[i], self.system.r[j])))
@@ -206,7 +209,7 @@ class DemBed:
     def surface_height(self):
         """Height [m] of the highest particle top over each bin of the grid (0 where empty)."""
         s = self.system
-        edges = self.grid()["x_edges"]
+        edges = self.edges
         h = np.zeros(len(edges) - 1)
         k = np.clip(np.searchsorted(edges, s.x, side="right") - 1, 0, len(h) - 1)
         np.maximum.at(h, k, s.y + s.r)
@@ -217,12 +220,13 @@ class DemBed:
         /particles (`particles()`)."""
         s = self.system
         b = self.balance()
-        i, _, _ = self.contacts()
+        contacts = self.contacts()
         out = {"bed_mass": b["bed"], "fed_mass": b["fed"], "out_mass": b["out"], "particles": s.n,
-               "kinetic_energy": s.kinetic_energy(), "max_overlap": self.max_overlap(),
-               "coordination": 2.0 * len(i) / max(s.n, 1), "list_builds": s.builds,
+               "kinetic_energy": s.kinetic_energy(), "max_overlap": self.max_overlap(contacts),
+               "coordination": 2.0 * len(contacts[0]) / max(s.n, 1), "list_builds": s.builds,
                "surface_height": self.surface_height()}
-        out.update(mixing_outputs(s.x, s.y, s.vx, s.vy, s.r, self.grid()["x"], self.spec.diameters, self.mixing))
+        centres = 0.5 * (self.edges[1:] + self.edges[:-1])
+        out.update(mixing_outputs(s.x, s.y, s.vx, s.vy, s.r, centres, self.spec.diameters, self.mixing))
         return out
 
     def logs(self) -> dict:
@@ -239,9 +243,7 @@ class DemBed:
 
     def grid(self) -> dict:
         """Static description (`/grid`): bins along x of the surface height, the box, dt."""
-        L = self.container.length
-        bins = max(1, int(L / (2.0 * max(self.spec.diameters))))
-        edges = np.linspace(0.0, L, bins + 1)
+        edges = self.edges
         return {"x": 0.5 * (edges[1:] + edges[:-1]), "x_edges": edges,
                 "classes": np.asarray(self.spec.diameters, float),
                 "attrs": dict(model=self.name, box=np.array(self.box), dt=self.dt, t_n=self.system.t_n,
