@@ -1,0 +1,291 @@
+"""A stiff constant-pressure reactor per cell, for operator splitting: the gas of each cell reacts
+for dt at its pressure, adiabatically, with error control (compiled, cells in parallel).
+
+State per cell y = (Y_1..Y_K, T) at constant P [Pa]; with rho = P Wbar / R T and C_k = rho Y_k / W_k,
+    dY_k/dt = W_k wdot_k / rho,        dT/dt = -sum_k h_k W_k wdot_k / (rho cp)        (1)
+(h_k mass-specific enthalpy, cp the mixture's, wdot from rates.py): the equations of Cantera's
+IdealGasConstPressureReactor without walls. The Jacobian of (1) is analytic, from dwdot/dC,
+dwdot/dT and the NASA7 cp and dcp/dT: with X the mole fractions and Wbar the mean molar mass,
+    d(dY_k/dt)/dY_j = (W_k / W_j) (J_kj - sum_l J_kl X_l + wdot_k Wbar / rho)
+    d(dY_k/dt)/dT   = (W_k / rho) (dwdot_k/dT - sum_l J_kl C_l / T + wdot_k / T)
+and the energy row by the chain rule (see `_system`).
+
+Integrator: Rosenbrock methods in the form of Sandu et al. (1997), Atmos. Environ. 31:3459, with
+their coefficients: RODAS3 (4 stages, order 3, stiffly accurate, L-stable; default) and ROS2
+(2 stages, order 2, L-stable), each with an embedded error estimate. A step is accepted when the
+weighted RMS error, scale atol + rtol |y| (atol_T for T), is at most 1 and no mass fraction falls
+below -atol; otherwise it is repeated with a shorter step (nothing is clipped). Rosenbrock stages
+are linear in f and J, so sum_k Y_k and each element's mass stay as they were to round-off
+(the rows of J that sum them vanish exactly).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .rates import cell_rates
+from .thermo import GAS_CONSTANT, species_thermo
+
+def _tableau(stages, gamma, A, C, M, E, new_f, order):
+    """A method as one array: stages, gamma, order, A (6, lower triangle by rows), C (6), M (4),
+    E (4), new_f (4) (up to 4 stages)."""
+    t = np.zeros(27)
+    t[0], t[1], t[2] = stages, gamma, order
+    t[3:3 + len(A)], t[9:9 + len(C)] = A, C
+    t[15:15 + stages], t[19:19 + stages], t[23:23 + stages] = M, E, new_f
+    return t
+
+
+RODAS3 = _tableau(4, 0.5, (0.0, 2.0, 0.0, 2.0, 0.0, 1.0), (4.0, 1.0, -1.0, 1.0, -1.0, -8.0 / 3.0),
+                  (2.0, 0.0, 1.0, 1.0), (0.0, 0.0, 0.0, 1.0), (1, 0, 1, 1), 3.0)
+_G2 = 1.0 + 1.0 / math.sqrt(2.0)
+ROS2 = _tableau(2, _G2, (1.0 / _G2,), (-2.0 / _G2,), (1.5 / _G2, 0.5 / _G2), (0.5 / _G2, 0.5 / _G2), (1, 1), 2.0)
+METHODS = {"rodas3": RODAS3, "ros2": ROS2}
+
+OK, TOO_MANY_STEPS, STEP_TOO_SMALL, NOT_FINITE = 0, 1, 2, 3
+FAILURES = {TOO_MANY_STEPS: "too many steps", STEP_TOO_SMALL: "the step fell below 1e-14 of dt",
+            NOT_FINITE: "a non-finite state"}
+
+
+@njit(cache=True, inline="always")
+def _system(y, P, arrays, eps, f, J, jac, w, C, wdot, dC, dT):
+    """f = dy/dt of (1) and, with `jac`, J = df/dy; w: work (6, K)."""
+    W, nasa = arrays[0], arrays[1]
+    K = W.shape[0]
+    T = y[K]
+    cpR, hRT, sR, dcpR = w[0], w[1], w[2], w[3]
+    species_thermo(nasa, T, cpR, hRT, sR, dcpR)
+    inv_wbar = 0.0
+    for k in range(K):
+        inv_wbar += y[k] / W[k]
+    rho = P / (GAS_CONSTANT * T * inv_wbar)
+    for k in range(K):
+        C[k] = rho * y[k] / W[k]
+    cell_rates(T, P, C, arrays, eps, wdot, dC, dT, jac, cpR, hRT, sR, dcpR, w[4], w[5])
+    cp = 0.0
+    q = 0.0                                   # sum_k e_k f_k, e_k = h_k / W_k [J/kg]
+    for k in range(K):
+        f[k] = W[k] * wdot[k] / rho
+        cp += GAS_CONSTANT * cpR[k] * y[k] / W[k]
+        q += GAS_CONSTANT * T * hRT[k] * wdot[k] / rho
+    f[K] = -q / cp
+    if not jac:
+        return
+    wbar = 1.0 / inv_wbar
+    dcp_dT = 0.0
+    for k in range(K):
+        dcp_dT += GAS_CONSTANT * dcpR[k] * y[k] / W[k]
+    for k in range(K):
+        jx = 0.0                              # sum_l J_kl X_l
+        jc = 0.0                              # sum_l J_kl C_l
+        for l in range(K):
+            jx += dC[k, l] * y[l] * wbar / W[l]
+            jc += dC[k, l] * C[l]
+        for j in range(K):
+            J[k, j] = W[k] / W[j] * (dC[k, j] - jx + wdot[k] * wbar / rho)
+        J[k, K] = W[k] / rho * (dT[k] - jc / T + wdot[k] / T)
+    for j in range(K + 1):
+        s = 0.0
+        for k in range(K):
+            s += GAS_CONSTANT * T * hRT[k] / W[k] * J[k, j]
+        if j < K:
+            J[K, j] = -s / cp + q * GAS_CONSTANT * cpR[j] / W[j] / (cp * cp)
+        else:
+            for k in range(K):
+                s += GAS_CONSTANT * cpR[k] / W[k] * f[k]
+            J[K, K] = -s / cp + q * dcp_dT / (cp * cp)
+
+
+@njit(cache=True, inline="always")
+def _lu(a, piv):
+    """In-place LU with partial pivoting of the square matrix a; False if singular."""
+    n = a.shape[0]
+    for k in range(n):
+        p = k
+        big = abs(a[k, k])
+        for i in range(k + 1, n):
+            if abs(a[i, k]) > big:
+                big, p = abs(a[i, k]), i
+        if big == 0.0:
+            return False
+        piv[k] = p
+        if p != k:
+            for j in range(n):
+                a[k, j], a[p, j] = a[p, j], a[k, j]
+        for i in range(k + 1, n):
+            a[i, k] /= a[k, k]
+            m = a[i, k]
+            if m != 0.0:
+                for j in range(k + 1, n):
+                    a[i, j] -= m * a[k, j]
+    return True
+
+
+@njit(cache=True, inline="always")
+def _solve(a, piv, b):
+    n = a.shape[0]
+    for k in range(n):
+        p = piv[k]
+        if p != k:
+            b[k], b[p] = b[p], b[k]
+    for i in range(n):
+        for j in range(i):
+            b[i] -= a[i, j] * b[j]
+    for i in range(n - 1, -1, -1):
+        for j in range(i + 1, n):
+            b[i] -= a[i, j] * b[j]
+        b[i] /= a[i, i]
+
+
+@njit(cache=True)
+def integrate_cell(y, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_steps):
+    """Advance y (K + 1: Y, T) by dt [s] at pressure P; h: first step to try [s]. Returns (status,
+    the step the error control asks for next, steps taken, steps rejected)."""
+    stages, gamma, order = int(method[0]), method[1], method[2]
+    A, Cc, M, E, new_f = method[3:9], method[9:15], method[15:19], method[19:23], method[23:27]
+    n = y.shape[0]
+    K = n - 1
+    f0, fs = np.empty(n), np.empty(n)
+    Jm, G = np.empty((n, n)), np.empty((n, n))
+    piv = np.empty(n, np.int64)
+    ks = np.empty((stages, n))
+    ynew, ys = np.empty(n), np.empty(n)
+    w = np.empty((6, K))
+    C, wdot, dTk = np.empty(K), np.empty(K), np.empty(K)
+    dC = np.empty((K, K))
+    t = 0.0
+    steps = rejected = 0
+    h_free = h                                # the step the error control asks for
+    while t < dt:
+        if steps + rejected >= max_steps:
+            return TOO_MANY_STEPS, h_free, steps, rejected
+        h = min(h_free, dt - t)
+        truncated = h < h_free
+        _system(y, P, arrays, eps, f0, Jm, True, w, C, wdot, dC, dTk)
+        while True:
+            if h < 1e-14 * dt:
+                return STEP_TOO_SMALL, h, steps, rejected
+            for i in range(n):
+                for j in range(n):
+                    G[i, j] = -Jm[i, j]
+                G[i, i] += 1.0 / (h * gamma)
+            if not _lu(G, piv):
+                h *= 0.25
+                rejected += 1
+                continue
+            a = 0
+            for s in range(stages):
+                if s == 0:
+                    for i in range(n):
+                        fs[i] = f0[i]
+                elif new_f[s] != 0.0:
+                    for i in range(n):
+                        ys[i] = y[i]
+                    for j in range(s):
+                        for i in range(n):
+                            ys[i] += A[a + j] * ks[j, i]
+                    if ys[K] <= 0.0 or not math.isfinite(ys[K]):
+                        break
+                    _system(ys, P, arrays, eps, fs, Jm, False, w, C, wdot, dC, dTk)
+                for i in range(n):
+                    ks[s, i] = fs[i]
+                for j in range(s):
+                    c = Cc[a + j] / h
+                    for i in range(n):
+                        ks[s, i] += c * ks[j, i]
+                a += s
+                _solve(G, piv, ks[s])
+            err = 0.0
+            bad = False
+            for i in range(n):
+                ynew[i] = y[i]
+                e = 0.0
+                for s in range(stages):
+                    ynew[i] += M[s] * ks[s, i]
+                    e += E[s] * ks[s, i]
+                if not math.isfinite(ynew[i]):
+                    bad = True
+                big = max(abs(y[i]), abs(ynew[i]))
+                sc = (atol_T if i == K else atol) + rtol * big
+                err += (e / sc) ** 2
+                if i < K and ynew[i] < -atol:
+                    bad = True
+            err = math.sqrt(err / n)
+            if bad or not math.isfinite(err):
+                err = 1e10
+            if err <= 1.0:
+                t += h
+                for i in range(n):
+                    y[i] = ynew[i]
+                steps += 1
+                grown = h * (min(5.0, max(0.2, 0.9 * err ** (-1.0 / order))) if err > 0.0 else 5.0)
+                h_free = max(grown, h_free) if truncated else grown
+                break
+            rejected += 1
+            h *= max(0.1, 0.9 * err ** (-1.0 / order))
+            truncated = False
+    for i in range(n):
+        if not math.isfinite(y[i]):
+            return NOT_FINITE, h_free, steps, rejected
+    return OK, h_free, steps, rejected
+
+
+@njit(cache=True, parallel=True)
+def integrate_cells(Yt, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_steps, status, steps):
+    """Every cell (rows of Yt: Y, T) by dt; h (n,): first steps in, the next ones asked for out."""
+    for i in prange(Yt.shape[0]):
+        st, hl, ns, nr = integrate_cell(Yt[i], P[i], dt, h[i], arrays, eps, rtol, atol, atol_T, method, max_steps)
+        status[i], h[i], steps[i, 0], steps[i, 1] = st, hl, ns, nr
+
+
+class StiffReactor:
+    """Constant-pressure adiabatic reactors, one per cell, of a CompiledMechanism.
+
+    rtol, atol: tolerances on the mass fractions (atol_T [K] on T); eps [kmol/m3]: regularisation
+    of orders below one (rates.py); method: 'rodas3' | 'ros2'."""
+
+    def __init__(self, mechanism, *, rtol=1e-6, atol=1e-12, atol_T=1e-6, eps=1e-12, method="rodas3",
+                 max_steps=100_000):
+        if method not in METHODS:
+            raise ValueError(f"reactor method {method!r}: allowed {', '.join(METHODS)}")
+        self.mechanism, self.method = mechanism, METHODS[method]
+        self.rtol, self.atol, self.atol_T, self.eps, self.max_steps = rtol, atol, atol_T, eps, max_steps
+        self.steps = None
+
+    def advance(self, T, P, Y, dt, h=None):
+        """(T (n,), Y (n, K)) after dt [s] of reaction at P [Pa] (scalar or (n,)); h: first steps
+        (n,) to try, e.g. the last call's `self.h` (default dt). RuntimeError naming the cells that
+        failed."""
+        Y = np.atleast_2d(np.asarray(Y, float))
+        n, K = Y.shape
+        T = np.broadcast_to(np.asarray(T, float), (n,))
+        _check_state(T, Y, K, self.mechanism.species, self.atol)
+        Yt = np.empty((n, K + 1))
+        Yt[:, :K], Yt[:, K] = Y, T
+        P = np.ascontiguousarray(np.broadcast_to(np.asarray(P, float), (n,)))
+        self.h = np.full(n, float(dt)) if h is None else np.array(h, float)
+        status, self.steps = np.zeros(n, np.int64), np.zeros((n, 2), np.int64)
+        integrate_cells(Yt, P, float(dt), self.h, self.mechanism.arrays, self.eps, self.rtol, self.atol,
+                        self.atol_T, self.method, self.max_steps, status, self.steps)
+        failed = np.flatnonzero(status)
+        if len(failed):
+            i = failed[0]
+            raise RuntimeError(f"stiff reactor: {len(failed)} cell(s) failed, first cell {i} (T = {T[i]:.6g} K): "
+                               f"{FAILURES[int(status[i])]}; loosen rtol/atol or shorten dt")
+        return Yt[:, K].copy(), Yt[:, :K].copy()
+
+
+def _check_state(T, Y, K, species, atol):
+    """ValueError naming the first cell whose state no reactor can start from."""
+    if len(species) != K:
+        raise ValueError(f"stiff reactor: Y has {K} species, the mechanism {len(species)}")
+    bad = np.flatnonzero(~np.isfinite(T) | (T <= 0.0))
+    if len(bad):
+        raise ValueError(f"stiff reactor: cell {bad[0]} has T = {T[bad[0]]} K (allowed: finite, > 0)")
+    bad = np.flatnonzero(~np.isfinite(Y).all(axis=1) | (Y.min(axis=1) < -atol) | (np.abs(Y.sum(axis=1) - 1.0) > 1e-8))
+    if len(bad):
+        i = bad[0]
+        raise ValueError(f"stiff reactor: cell {i} has mass fractions {dict(zip(species, Y[i].round(12)))} "
+                         f"(allowed: finite, >= -atol = {-atol:g}, summing to 1 within 1e-8)")

@@ -1,0 +1,62 @@
+"""NASA 7-coefficient thermodynamics of the species, compiled (the polynomials Cantera evaluates).
+
+Per species, a row of 15: [T_mid, 7 coefficients above T_mid, 7 below] (Cantera's layout):
+    cp/R = a1 + a2 T + a3 T^2 + a4 T^3 + a5 T^4
+    h/RT = a1 + a2 T/2 + a3 T^2/3 + a4 T^3/4 + a5 T^4/5 + a6/T
+    s/R  = a1 ln T + a2 T + a3 T^2/2 + a4 T^3/3 + a5 T^4/4 + a7
+(McBride, Gordon & Reno 1993, NASA TM-4513). Molar values per kmol with R = 8314.46 J/(kmol K).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+GAS_CONSTANT = 8314.46261815324           # J/(kmol K), Cantera's ct.gas_constant
+
+
+def nasa_table(gas) -> np.ndarray:
+    """(K, 15) NASA7 rows of a Cantera Solution's species; ValueError naming a species of another
+    thermo model."""
+    rows = []
+    for sp in gas.species():
+        if type(sp.thermo).__name__ != "NasaPoly2":
+            raise ValueError(f"species {sp.name}: thermo {type(sp.thermo).__name__}; the compiled path "
+                             "needs NASA7 polynomials")
+        rows.append(np.asarray(sp.thermo.coeffs, float))
+    return np.array(rows)
+
+
+@njit(cache=True, inline="always")
+def _coefficients(nasa, k, T):
+    o = 1 if T > nasa[k, 0] else 8
+    return nasa[k, o], nasa[k, o + 1], nasa[k, o + 2], nasa[k, o + 3], nasa[k, o + 4], nasa[k, o + 5], nasa[k, o + 6]
+
+
+@njit(cache=True, inline="always")
+def species_thermo(nasa, T, cp, h, s, dcp):
+    """Per species at T [K]: cp/R, h/(R T), s/R and d(cp/R)/dT [1/K] into the given arrays."""
+    lnT = math.log(T)
+    for k in range(nasa.shape[0]):
+        a1, a2, a3, a4, a5, a6, a7 = _coefficients(nasa, k, T)
+        cp[k] = a1 + T * (a2 + T * (a3 + T * (a4 + T * a5)))
+        h[k] = a1 + T * (a2 / 2.0 + T * (a3 / 3.0 + T * (a4 / 4.0 + T * a5 / 5.0))) + a6 / T
+        s[k] = a1 * lnT + T * (a2 + T * (a3 / 2.0 + T * (a4 / 3.0 + T * a5 / 4.0))) + a7
+        dcp[k] = a2 + T * (2.0 * a3 + T * (3.0 * a4 + T * 4.0 * a5))
+
+
+@njit(cache=True, parallel=False)
+def mixture_thermo(nasa, W, T, Y, cp_out, h_out):
+    """Mass-specific cp [J/(kg K)] and h [J/kg] of mixtures: T (n,) [K], Y (n, K) mass fractions."""
+    K = nasa.shape[0]
+    cp, h, s, dcp = np.empty(K), np.empty(K), np.empty(K), np.empty(K)
+    for i in range(T.shape[0]):
+        species_thermo(nasa, T[i], cp, h, s, dcp)
+        c = 0.0
+        e = 0.0
+        for k in range(K):
+            c += Y[i, k] * cp[k] / W[k]
+            e += Y[i, k] * h[k] / W[k]
+        cp_out[i] = GAS_CONSTANT * c
+        h_out[i] = GAS_CONSTANT * T[i] * e
