@@ -16,7 +16,8 @@ their coefficients: RODAS3 (4 stages, order 3, stiffly accurate, L-stable; defau
 weighted RMS error, scale atol + rtol |y| (atol_T for T), is at most 1 and no mass fraction falls
 below -atol; otherwise it is repeated with a shorter step (nothing is clipped). Rosenbrock stages
 are linear in f and J, so sum_k Y_k and each element's mass stay as they were to round-off
-(the rows of J that sum them vanish exactly).
+(the rows of J that sum them vanish exactly); after each step T is set by Newton so that the
+mixture's enthalpy is the initial one, so energy is kept to round-off too.
 """
 from __future__ import annotations
 
@@ -99,6 +100,33 @@ def _system(y, P, arrays, eps, f, J, jac, w, C, wdot, dC, dT):
 
 
 @njit(cache=True, inline="always")
+def _enthalpy(y, W, nasa, w):
+    """Mass-specific h [J/kg] and cp [J/(kg K)] of the state y (Y, T)."""
+    K = W.shape[0]
+    T = y[K]
+    species_thermo(nasa, T, w[0], w[1], w[2], w[3])
+    h = 0.0
+    cp = 0.0
+    for k in range(K):
+        h += y[k] * w[1, k] / W[k]
+        cp += y[k] * w[0, k] / W[k]
+    return GAS_CONSTANT * T * h, GAS_CONSTANT * cp
+
+
+@njit(cache=True, inline="always")
+def _project_temperature(y, h0, W, nasa, w):
+    """T of y set so the mixture's enthalpy is h0 again (Newton): the adiabatic reactor keeps its
+    enthalpy to round-off, not only to the integration tolerance."""
+    K = W.shape[0]
+    for _ in range(10):
+        h, cp = _enthalpy(y, W, nasa, w)
+        dT = (h0 - h) / cp
+        y[K] += dT
+        if abs(dT) <= 1e-13 * y[K]:
+            return
+
+
+@njit(cache=True, inline="always")
 def _lu(a, piv):
     """In-place LU with partial pivoting of the square matrix a; False if singular."""
     n = a.shape[0]
@@ -155,6 +183,7 @@ def integrate_cell(y, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_ste
     w = np.empty((6, K))
     C, wdot, dTk = np.empty(K), np.empty(K), np.empty(K)
     dC = np.empty((K, K))
+    h0 = _enthalpy(y, arrays[0], arrays[1], w)[0]
     t = 0.0
     steps = rejected = 0
     h_free = h                                # the step the error control asks for
@@ -219,6 +248,7 @@ def integrate_cell(y, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_ste
                 t += h
                 for i in range(n):
                     y[i] = ynew[i]
+                _project_temperature(y, h0, arrays[0], arrays[1], w)
                 steps += 1
                 grown = h * (min(5.0, max(0.2, 0.9 * err ** (-1.0 / order))) if err > 0.0 else 5.0)
                 h_free = max(grown, h_free) if truncated else grown

@@ -1,0 +1,164 @@
+"""The stiff reactor against Cantera's IdealGasConstPressureReactor (CVODE at rtol 1e-12) with
+the same mechanism: CO burnout, hydrocarbon ignition, conservation, and extreme states."""
+import numpy as np
+import pytest
+
+from coupled_grate.chemistry.cantera_reactors import CanteraReactors
+from coupled_grate.chemistry.gas import solution
+from coupled_grate.chemistry.rates import CompiledMechanism
+from coupled_grate.chemistry.reactor import StiffReactor
+
+ct = pytest.importorskip("cantera")
+P = 101325.0
+
+
+def mechanism(name):
+    return CompiledMechanism(solution(name))
+
+
+def state(gas, T, X):
+    gas.TPX = T, P, X
+    return gas.Y.copy()
+
+
+def reference(gas, T, Y, dt):
+    return CanteraReactors(gas, rtol=1e-12, atol=1e-20).advance(np.array([T]), P, Y[None], dt)
+
+
+def element_masses(gas, Y):
+    W = gas.molecular_weights
+    atoms = np.array([[gas.n_atoms(k, e) for e in range(gas.n_elements)] for k in range(gas.n_species)])
+    return (Y / W) @ atoms * gas.atomic_weights
+
+
+def enthalpy(gas, T, Y):
+    gas.TPY = T, P, Y
+    return gas.enthalpy_mass
+
+
+@pytest.mark.parametrize("T0", [1000.0, 1300.0, 1600.0])
+def test_co_burnout_matches_cantera(T0):
+    """Howard's CO rate (Eq. 3-12) in flue gas: after 50 ms the mass fractions equal Cantera's to
+    1e-6 and T to 1e-3 K; sum Y, each element's mass and the enthalpy kept to round-off."""
+    m = mechanism("dissertation_global")
+    gas = m.gas
+    Y0 = state(gas, T0, "CO:0.03, O2:0.06, H2O:0.12, CO2:0.1, N2:0.69")
+    Tc, Yc = reference(gas, T0, Y0, 0.05)
+    T, Y = StiffReactor(m, rtol=1e-8, atol=1e-14).advance(np.array([T0]), P, Y0[None], 0.05)
+    assert np.abs(Y - Yc).max() < 1e-6
+    assert abs(T[0] - Tc[0]) < 1e-3
+    assert abs(Y.sum() - 1.0) < 1e-14
+    assert np.abs(element_masses(gas, Y[0]) - element_masses(gas, Y0)).max() < 1e-14
+    assert enthalpy(gas, T[0], Y[0]) == pytest.approx(enthalpy(gas, T0, Y0), abs=1e-12 * gas.cp_mass * T0)
+
+
+def _crossing(t, T, level):
+    i = np.flatnonzero(T >= level)[0]
+    return t[i - 1] + (level - T[i - 1]) * (t[i] - t[i - 1]) / (T[i] - T[i - 1])
+
+
+@pytest.mark.parametrize("name, T0, X, horizon", [
+    ("jones_lindstedt", 1400.0, "CH4:1, O2:2, N2:7.52", 4e-3),
+    ("dissertation_global", 1150.0, "CmHn:0.03, O2:0.12, H2O:0.05, N2:0.8", 2.0),
+])
+def test_ignition_delay_within_one_percent_of_cantera(name, T0, X, horizon):
+    """Ignition delay: the time T rises 400 K above T0, interpolated between 400 records of both
+    integrations at the same times; within 1 %. The final states within 1e-6."""
+    m = mechanism(name)
+    gas = m.gas
+    Y0 = state(gas, T0, X)
+    times = np.linspace(0.0, horizon, 401)
+    ours, ref = [T0], [T0]
+    reactor = StiffReactor(m, rtol=1e-8, atol=1e-14)
+    T, Y = np.array([T0]), Y0[None]
+    gas.TPY = T0, P, Y0
+    r = ct.IdealGasConstPressureReactor(gas, clone=True)
+    net = ct.ReactorNet([r])
+    net.rtol, net.atol = 1e-12, 1e-20
+    h = None
+    for t0, t1 in zip(times[:-1], times[1:]):
+        T, Y = reactor.advance(T, P, Y, t1 - t0, h=h)
+        h = reactor.h
+        net.advance(t1)
+        ours.append(T[0])
+        ref.append(r.T)
+    delay, delay_ref = _crossing(times, np.array(ours), T0 + 400.0), _crossing(times, np.array(ref), T0 + 400.0)
+    assert delay == pytest.approx(delay_ref, rel=1e-2)
+    assert np.abs(Y[0] - r.phase.Y).max() < 1e-6
+
+
+def test_westbrook_dryer_burns_its_methane_out_through_the_singular_order():
+    """CH4^-0.3: the bare rate is unbounded as CH4 -> 0 (CVODE stalls there); regularised, the
+    reactor burns a stoichiometric CH4/air mixture at 1400 K to CH4 < 1e-10 in 5 ms, with enthalpy
+    and elements kept."""
+    m = mechanism("westbrook_dryer")
+    gas = m.gas
+    Y0 = state(gas, 1400.0, "CH4:1, O2:2, N2:7.52")
+    T, Y = StiffReactor(m, rtol=1e-6, atol=1e-12).advance(np.array([1400.0]), P, Y0[None], 5e-3)
+    assert Y[0, m.species.index("CH4")] < 1e-10 and Y.min() > -1e-12
+    assert T[0] > 2900.0
+    assert np.abs(element_masses(gas, Y[0]) - element_masses(gas, Y0)).max() < 1e-14
+    assert enthalpy(gas, T[0], Y[0]) == pytest.approx(enthalpy(gas, 1400.0, Y0), abs=1e-12 * 1400.0 * gas.cp_mass)
+
+
+@pytest.mark.parametrize("X, T0", [
+    ("CO:0.03, O2:0.06, H2O:0.12, CO2:0.1, N2:0.69", 2500.0),     # hot
+    ("CmHn:0.05, CO:0.05, H2O:0.1, N2:0.8", 1500.0),             # no O2: nothing burns
+    ("CmHn:0.02, O2:0.98", 1300.0),                              # pure O2
+    ("CmHn:1e-20, CO:1e-20, O2:0.21, H2O:0.01, N2:0.78", 1300.0),  # trace fuel
+    ("N2:1", 1200.0),                                            # inert
+])
+def test_extreme_states_stay_finite_and_agree_with_cantera(X, T0):
+    m = mechanism("dissertation_global")
+    gas = m.gas
+    Y0 = state(gas, T0, X)
+    T, Y = StiffReactor(m, rtol=1e-8, atol=1e-14).advance(np.array([T0]), P, Y0[None], 0.05)
+    Tc, Yc = reference(gas, T0, Y0, 0.05)
+    assert np.all(np.isfinite(Y)) and np.isfinite(T[0])
+    assert np.abs(Y - Yc).max() < 1e-6 and abs(T[0] - Tc[0]) < 1e-3
+    assert Y.min() > -1e-14
+
+
+def test_a_one_second_step_over_microsecond_chemistry():
+    """H2 oxidation (Jones-Lindstedt step 4) in a hot H2/O2/N2 mixture reacts in microseconds; one
+    1 s split step lands on Cantera's end state."""
+    m = mechanism("jones_lindstedt")
+    gas = m.gas
+    Y0 = state(gas, 2000.0, "H2:0.1, O2:0.2, N2:0.7")
+    T, Y = StiffReactor(m, rtol=1e-8, atol=1e-14).advance(np.array([2000.0]), P, Y0[None], 1.0)
+    Tc, Yc = reference(gas, 2000.0, Y0, 1.0)
+    assert np.abs(Y - Yc).max() < 1e-6 and abs(T[0] - Tc[0]) < 1e-3
+
+
+def test_cells_integrate_independently_and_the_serial_result_is_repeatable():
+    m = mechanism("dissertation_global")
+    gas = m.gas
+    Ys = np.array([state(gas, T, "CmHn:0.01, CO:0.02, O2:0.1, H2O:0.1, N2:0.77") for T in (1000.0, 1300.0, 1600.0)])
+    T0 = np.array([1000.0, 1300.0, 1600.0])
+    reactor = StiffReactor(m, rtol=1e-7, atol=1e-13)
+    T, Y = reactor.advance(T0, P, Ys, 0.01)
+    for i in range(3):
+        Ti, Yi = reactor.advance(T0[i:i + 1], P, Ys[i:i + 1], 0.01)
+        assert Ti[0] == T[i] and np.array_equal(Yi[0], Y[i])
+
+
+def test_bad_states_are_refused_naming_the_cell():
+    m = mechanism("dissertation_global")
+    Y = np.zeros((2, m.gas.n_species))
+    Y[:, m.species.index("N2")] = 1.0
+    reactor = StiffReactor(m)
+    with pytest.raises(ValueError, match="cell 1 has T = -5"):
+        reactor.advance(np.array([1000.0, -5.0]), P, Y, 0.01)
+    Y[0, 0] = -0.1
+    with pytest.raises(ValueError, match="cell 0 has mass fractions"):
+        reactor.advance(np.array([1000.0, 1000.0]), P, Y, 0.01)
+    with pytest.raises(ValueError, match="allowed rodas3, ros2"):
+        StiffReactor(m, method="euler")
+
+
+def test_a_step_the_tolerance_cannot_follow_stops_with_a_clear_message():
+    m = mechanism("westbrook_dryer")
+    gas = m.gas
+    Y0 = state(gas, 1400.0, "CH4:1, O2:2, N2:7.52")
+    with pytest.raises(RuntimeError, match="cell 0 .* too many steps"):
+        StiffReactor(m, rtol=1e-10, atol=1e-16, max_steps=50).advance(np.array([1400.0]), P, Y0[None], 5e-3)
