@@ -42,14 +42,28 @@ def _arrhenius(rate):
 
 
 def _sparse(table):
-    """(count (R,), columns (R, m), values (R, m)) of the nonzero entries of each row."""
-    nz = [np.flatnonzero(row) for row in table]
-    m = max([len(c) for c in nz], default=0) or 1
-    count = np.array([len(c) for c in nz], np.int64)
-    cols, vals = np.zeros((len(nz), m), np.int64), np.zeros((len(nz), m))
-    for i, c in enumerate(nz):
-        cols[i, :len(c)], vals[i, :len(c)] = c, table[i, c]
+    """(count (R,), columns (R, K), values (R, K)) of the nonzero entries of each row."""
+    R, K = table.shape
+    count = np.zeros(R, np.int64)
+    cols, vals = np.zeros((R, K), np.int64), np.zeros((R, K))
+    for i, row in enumerate(table):
+        c = np.flatnonzero(row)
+        count[i], cols[i, :len(c)], vals[i, :len(c)] = len(c), c, row[c]
     return count, cols, vals
+
+
+# Columns of the packed mechanism: integers mi (R, 6 + 3K) and reals mf (R, 3 + 3K + 4 points).
+KIND, POINTS, REVERSIBLE, N_FORWARD, N_REVERSE, N_NU = range(6)   # then forward, reverse, nu species
+LN_A, B, E_R = range(3)                 # then forward orders, reverse orders, nu; then PLOG rows
+
+
+def _pack(W, nasa, kind, arr, plog, npl, order, rorder, rev, nu):
+    """The mechanism as four arrays (W, nasa, mi, mf): few arrays cross each compiled call."""
+    R, K = order.shape
+    (fn, fi, fv), (rn, ri, rv), (nn, ni, nv) = _sparse(order), _sparse(rorder), _sparse(nu)
+    mi = np.column_stack([kind, npl, rev, fn, rn, nn, fi, ri, ni]).astype(np.int64).reshape(R, 6 + 3 * K)
+    mf = np.column_stack([arr, fv, rv, nv, plog.reshape(R, -1)]).reshape(R, -1)
+    return W, nasa, np.ascontiguousarray(mi), np.ascontiguousarray(mf)
 
 
 class CompiledMechanism:
@@ -100,8 +114,7 @@ class CompiledMechanism:
                 for s, v in r.products.items():
                     rorder[i, index[s]] = v
         self.order, self.nu = order, nu
-        self.arrays = (self.W, self.nasa, kind, arr, plog, npl, *_sparse(order), *_sparse(rorder), rev,
-                       *_sparse(nu))
+        self.arrays = _pack(self.W, self.nasa, kind, arr, plog, npl, order, rorder, rev, nu)
 
     def concentrations(self, T, P, Y):
         """C [kmol/m3] of mass fractions Y (n, K) at T [K], P [Pa] (ideal gas)."""
@@ -155,122 +168,129 @@ def _factor(c, o, eps):
 
 
 @njit(cache=True, inline="always")
-def _rate_constant(r, lnT, T, lnP, kind, arr, plog, npl):
+def _rate_constant(mi, mf, r, lnT, T, lnP, K):
     """k_f and d ln k_f / dT of reaction r."""
-    if kind[r] == ARRHENIUS:
-        return math.exp(arr[r, 0] + arr[r, 1] * lnT - arr[r, 2] / T), arr[r, 1] / T + arr[r, 2] / (T * T)
-    m = npl[r]
+    if mi[r, KIND] == ARRHENIUS:
+        return math.exp(mf[r, LN_A] + mf[r, B] * lnT - mf[r, E_R] / T), mf[r, B] / T + mf[r, E_R] / (T * T)
+    m = mi[r, POINTS]
+    o = 3 + 3 * K                             # PLOG rows: ln P, ln A, b, Ea/R
     j = 0
-    while j < m - 1 and lnP > plog[r, j + 1, 0]:
+    while j < m - 1 and lnP > mf[r, o + 4 * (j + 1)]:
         j += 1
-    lk0 = plog[r, j, 1] + plog[r, j, 2] * lnT - plog[r, j, 3] / T
-    d0 = plog[r, j, 2] / T + plog[r, j, 3] / (T * T)
-    if j == m - 1 or lnP <= plog[r, j, 0]:
+    a = o + 4 * j
+    lk0 = mf[r, a + 1] + mf[r, a + 2] * lnT - mf[r, a + 3] / T
+    d0 = mf[r, a + 2] / T + mf[r, a + 3] / (T * T)
+    if j == m - 1 or lnP <= mf[r, a]:
         return math.exp(lk0), d0
-    w = (lnP - plog[r, j, 0]) / (plog[r, j + 1, 0] - plog[r, j, 0])
-    lk1 = plog[r, j + 1, 1] + plog[r, j + 1, 2] * lnT - plog[r, j + 1, 3] / T
-    d1 = plog[r, j + 1, 2] / T + plog[r, j + 1, 3] / (T * T)
+    w = (lnP - mf[r, a]) / (mf[r, a + 4] - mf[r, a])
+    lk1 = mf[r, a + 5] + mf[r, a + 6] * lnT - mf[r, a + 7] / T
+    d1 = mf[r, a + 6] / T + mf[r, a + 7] / (T * T)
     return math.exp(lk0 + w * (lk1 - lk0)), d0 + w * (d1 - d0)
 
 
 @njit(cache=True, inline="always")
-def cell_rates(T, P, c, arrays, eps, wdot, dC, dT, jac, cp, h, s, dcp, f, df):
+def cell_rates(T, P, c, mech, eps, wdot, dC, dT, jac, have_thermo, wk):
     """One cell: wdot [kmol/(m3 s)] into `wdot`; with `jac`, dwdot/dC into dC (K, K) and dwdot/dT
-    into dT (K,). cp, h, s, dcp, f, df: work arrays of K or more."""
-    (W, nasa, kind, arr, plog, npl, fo_n, fo_i, fo_v, ro_n, ro_i, ro_v, rev, nu_n, nu_i, nu_v) = arrays
+    into dT (K,). wk (6, K): rows 0-3 the species thermo at T (thermo.species_thermo), computed
+    here when needed unless `have_thermo`; rows 4, 5 work."""
+    W, nasa, mi, mf = mech
     K = c.shape[0]
+    fi, ri, ni = 6, 6 + K, 6 + 2 * K              # species columns in mi
+    fv, rv, nv = 3, 3 + K, 3 + 2 * K              # orders and coefficients in mf
     lnP = math.log(P)
     lnT = math.log(T)
-    have_thermo = False
     for k in range(K):
         wdot[k] = 0.0
         if jac:
             dT[k] = 0.0
             for j in range(K):
                 dC[k, j] = 0.0
-    for r in range(kind.shape[0]):
-        kf, dlnkf = _rate_constant(r, lnT, T, lnP, kind, arr, plog, npl)
+    for r in range(mi.shape[0]):
+        kf, dlnkf = _rate_constant(mi, mf, r, lnT, T, lnP, K)
         forward = kf
-        for a in range(fo_n[r]):
-            f[a], df[a] = _factor(c[fo_i[r, a]], fo_v[r, a], eps)
-            forward *= f[a]
+        for a in range(mi[r, N_FORWARD]):
+            f, df = _factor(c[mi[r, fi + a]], mf[r, fv + a], eps)
+            wk[4, a], wk[5, a] = f, df
+            forward *= f
         q = forward
         reverse = 0.0
         kr = 0.0
         dlnkr = 0.0
-        if rev[r]:
+        if mi[r, REVERSIBLE]:
             if not have_thermo:
-                species_thermo(nasa, T, cp, h, s, dcp)
+                species_thermo(nasa, T, wk)
                 have_thermo = True
             dg = 0.0
             dh = 0.0
             dn = 0.0
-            for a in range(nu_n[r]):
-                j, v = nu_i[r, a], nu_v[r, a]
-                dg += v * (h[j] - s[j])
-                dh += v * h[j]
+            for a in range(mi[r, N_NU]):
+                j, v = mi[r, ni + a], mf[r, nv + a]
+                dg += v * (wk[1, j] - wk[2, j])
+                dh += v * wk[1, j]
                 dn += v
             # K_c = exp(-dG0/RT) (P0/RT)^dn; k_r = k_f / K_c
             kr = kf * math.exp(dg - dn * (LOG_P0 - math.log(GAS_CONSTANT * T)))
             dlnkr = dlnkf - (dh - dn) / T
             reverse = kr
-            for a in range(ro_n[r]):
-                reverse *= c[ro_i[r, a]] ** ro_v[r, a]
+            for a in range(mi[r, N_REVERSE]):
+                reverse *= c[mi[r, ri + a]] ** mf[r, rv + a]
             q -= reverse
-        for a in range(nu_n[r]):
-            wdot[nu_i[r, a]] += nu_v[r, a] * q
+        for a in range(mi[r, N_NU]):
+            wdot[mi[r, ni + a]] += mf[r, nv + a] * q
         if not jac:
             continue
         dqdT = forward * dlnkf - reverse * dlnkr
-        for a in range(nu_n[r]):
-            dT[nu_i[r, a]] += nu_v[r, a] * dqdT
-        for a in range(fo_n[r]):
-            if df[a] == 0.0:
+        for a in range(mi[r, N_NU]):
+            dT[mi[r, ni + a]] += mf[r, nv + a] * dqdT
+        for a in range(mi[r, N_FORWARD]):
+            if wk[5, a] == 0.0:
                 continue
-            dq = kf * df[a]
-            for b in range(fo_n[r]):
+            dq = kf * wk[5, a]
+            for b in range(mi[r, N_FORWARD]):
                 if b != a:
-                    dq *= f[b]
-            j = fo_i[r, a]
-            for e in range(nu_n[r]):
-                dC[nu_i[r, e], j] += nu_v[r, e] * dq
-        for a in range(ro_n[r]):
-            j = ro_i[r, a]
-            dq = kr * ro_v[r, a] * c[j] ** (ro_v[r, a] - 1.0)
-            for b in range(ro_n[r]):
+                    dq *= wk[4, b]
+            j = mi[r, fi + a]
+            for e in range(mi[r, N_NU]):
+                dC[mi[r, ni + e], j] += mf[r, nv + e] * dq
+        for a in range(mi[r, N_REVERSE]):
+            j = mi[r, ri + a]
+            dq = kr * mf[r, rv + a] * c[j] ** (mf[r, rv + a] - 1.0)
+            for b in range(mi[r, N_REVERSE]):
                 if b != a:
-                    dq *= c[ro_i[r, b]] ** ro_v[r, b]
-            for e in range(nu_n[r]):
-                dC[nu_i[r, e], j] -= nu_v[r, e] * dq
+                    dq *= c[mi[r, ri + b]] ** mf[r, rv + b]
+            for e in range(mi[r, N_NU]):
+                dC[mi[r, ni + e], j] -= mf[r, nv + e] * dq
 
 
 @njit(cache=True, parallel=True)
-def rates_parallel(T, P, C, arrays, eps, wdot):
+def rates_parallel(T, P, C, mech, eps, wdot):
     n, K = C.shape
     for i in prange(n):
-        w = np.empty((6, K))
-        cell_rates(T[i], P[i], C[i], arrays, eps, wdot[i], w[:1], w[0], False, w[1], w[2], w[3], w[4], w[5], w[0])
-        
+        wk = np.empty((6, K))
+        dC = np.empty((1, 1))
+        cell_rates(T[i], P[i], C[i], mech, eps, wdot[i], dC, wk[0], False, False, wk)
+
 
 @njit(cache=True)
-def rates_serial(T, P, C, arrays, eps, wdot):
+def rates_serial(T, P, C, mech, eps, wdot):
     n, K = C.shape
-    w = np.empty((6, K))
+    wk = np.empty((6, K))
+    dC = np.empty((1, 1))
     for i in range(n):
-        cell_rates(T[i], P[i], C[i], arrays, eps, wdot[i], w[:1], w[0], False, w[1], w[2], w[3], w[4], w[5], w[0])
+        cell_rates(T[i], P[i], C[i], mech, eps, wdot[i], dC, wk[0], False, False, wk)
 
 
 @njit(cache=True, parallel=True)
-def jacobian_parallel(T, P, C, arrays, eps, wdot, dC, dT):
+def jacobian_parallel(T, P, C, mech, eps, wdot, dC, dT):
     n, K = C.shape
     for i in prange(n):
-        w = np.empty((6, K))
-        cell_rates(T[i], P[i], C[i], arrays, eps, wdot[i], dC[i], dT[i], True, w[0], w[1], w[2], w[3], w[4], w[5])
+        wk = np.empty((6, K))
+        cell_rates(T[i], P[i], C[i], mech, eps, wdot[i], dC[i], dT[i], True, False, wk)
 
 
 @njit(cache=True)
-def jacobian_serial(T, P, C, arrays, eps, wdot, dC, dT):
+def jacobian_serial(T, P, C, mech, eps, wdot, dC, dT):
     n, K = C.shape
-    w = np.empty((6, K))
+    wk = np.empty((6, K))
     for i in range(n):
-        cell_rates(T[i], P[i], C[i], arrays, eps, wdot[i], dC[i], dT[i], True, w[0], w[1], w[2], w[3], w[4], w[5])
+        cell_rates(T[i], P[i], C[i], mech, eps, wdot[i], dC[i], dT[i], True, False, wk)

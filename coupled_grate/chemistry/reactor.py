@@ -51,51 +51,52 @@ FAILURES = {TOO_MANY_STEPS: "too many steps", STEP_TOO_SMALL: "the step fell bel
 
 
 @njit(cache=True, inline="always")
-def _system(y, P, arrays, eps, f, J, jac, w, C, wdot, dC, dT):
-    """f = dy/dt of (1) and, with `jac`, J = df/dy; w: work (6, K)."""
-    W, nasa = arrays[0], arrays[1]
+def _system(y, P, mech, eps, f, J, jac, w, C, wdot, dC, dT):
+    """f = dy/dt of (1) and, with `jac`, J = df/dy; w: work (6, K), rows 0-3 the species thermo
+    (cp/R, h/RT, s/R, d(cp/R)/dT)."""
+    W, nasa = mech[0], mech[1]
     K = W.shape[0]
     T = y[K]
-    cpR, hRT, sR, dcpR = w[0], w[1], w[2], w[3]
-    species_thermo(nasa, T, cpR, hRT, sR, dcpR)
+    species_thermo(nasa, T, w)
     inv_wbar = 0.0
     for k in range(K):
         inv_wbar += y[k] / W[k]
     rho = P / (GAS_CONSTANT * T * inv_wbar)
     for k in range(K):
         C[k] = rho * y[k] / W[k]
-    cell_rates(T, P, C, arrays, eps, wdot, dC, dT, jac, cpR, hRT, sR, dcpR, w[4], w[5])
+    cell_rates(T, P, C, mech, eps, wdot, dC, dT, jac, True, w)
     cp = 0.0
     q = 0.0                                   # sum_k e_k f_k, e_k = h_k / W_k [J/kg]
     for k in range(K):
         f[k] = W[k] * wdot[k] / rho
-        cp += GAS_CONSTANT * cpR[k] * y[k] / W[k]
-        q += GAS_CONSTANT * T * hRT[k] * wdot[k] / rho
+        cp += GAS_CONSTANT * w[0, k] * y[k] / W[k]
+        q += GAS_CONSTANT * T * w[1, k] * wdot[k] / rho
     f[K] = -q / cp
     if not jac:
         return
     wbar = 1.0 / inv_wbar
     dcp_dT = 0.0
     for k in range(K):
-        dcp_dT += GAS_CONSTANT * dcpR[k] * y[k] / W[k]
+        dcp_dT += GAS_CONSTANT * w[3, k] * y[k] / W[k]
     for k in range(K):
         jx = 0.0                              # sum_l J_kl X_l
         jc = 0.0                              # sum_l J_kl C_l
         for l in range(K):
             jx += dC[k, l] * y[l] * wbar / W[l]
             jc += dC[k, l] * C[l]
+        base = wdot[k] * wbar / rho - jx
         for j in range(K):
-            J[k, j] = W[k] / W[j] * (dC[k, j] - jx + wdot[k] * wbar / rho)
+            J[k, j] = W[k] / W[j] * (dC[k, j] + base)
         J[k, K] = W[k] / rho * (dT[k] - jc / T + wdot[k] / T)
     for j in range(K + 1):
         s = 0.0
         for k in range(K):
-            s += GAS_CONSTANT * T * hRT[k] / W[k] * J[k, j]
+            s += GAS_CONSTANT * T * w[1, k] / W[k] * J[k, j]
         if j < K:
-            J[K, j] = -s / cp + q * GAS_CONSTANT * cpR[j] / W[j] / (cp * cp)
+            J[K, j] = -s / cp + q * GAS_CONSTANT * w[0, j] / W[j] / (cp * cp)
         else:
             for k in range(K):
-                s += GAS_CONSTANT * cpR[k] / W[k] * f[k]
+                s += GAS_CONSTANT * w[0, k] / W[k] * f[k]
             J[K, K] = -s / cp + q * dcp_dT / (cp * cp)
 
 
@@ -104,7 +105,7 @@ def _enthalpy(y, W, nasa, w):
     """Mass-specific h [J/kg] and cp [J/(kg K)] of the state y (Y, T)."""
     K = W.shape[0]
     T = y[K]
-    species_thermo(nasa, T, w[0], w[1], w[2], w[3])
+    species_thermo(nasa, T, w)
     h = 0.0
     cp = 0.0
     for k in range(K):

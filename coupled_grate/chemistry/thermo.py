@@ -35,28 +35,28 @@ def _coefficients(nasa, k, T):
 
 
 @njit(cache=True, inline="always")
-def species_thermo(nasa, T, cp, h, s, dcp):
-    """Per species at T [K]: cp/R, h/(R T), s/R and d(cp/R)/dT [1/K] into the given arrays."""
+def species_thermo(nasa, T, out):
+    """Per species at T [K] into rows of out: 0 cp/R, 1 h/(R T), 2 s/R, 3 d(cp/R)/dT [1/K]."""
     lnT = math.log(T)
     for k in range(nasa.shape[0]):
         a1, a2, a3, a4, a5, a6, a7 = _coefficients(nasa, k, T)
-        cp[k] = a1 + T * (a2 + T * (a3 + T * (a4 + T * a5)))
-        h[k] = a1 + T * (a2 / 2.0 + T * (a3 / 3.0 + T * (a4 / 4.0 + T * a5 / 5.0))) + a6 / T
-        s[k] = a1 * lnT + T * (a2 + T * (a3 / 2.0 + T * (a4 / 3.0 + T * a5 / 4.0))) + a7
-        dcp[k] = a2 + T * (2.0 * a3 + T * (3.0 * a4 + T * 4.0 * a5))
+        out[0, k] = a1 + T * (a2 + T * (a3 + T * (a4 + T * a5)))
+        out[1, k] = a1 + T * (a2 / 2.0 + T * (a3 / 3.0 + T * (a4 / 4.0 + T * a5 / 5.0))) + a6 / T
+        out[2, k] = a1 * lnT + T * (a2 + T * (a3 / 2.0 + T * (a4 / 3.0 + T * a5 / 4.0))) + a7
+        out[3, k] = a2 + T * (2.0 * a3 + T * (3.0 * a4 + T * 4.0 * a5))
 
 
-@njit(cache=True, parallel=False)
+@njit(cache=True)
 def mixture_thermo(nasa, W, T, Y, cp_out, h_out):
     """Mass-specific cp [J/(kg K)] and h [J/kg] of mixtures: T (n,) [K], Y (n, K) mass fractions."""
     K = nasa.shape[0]
-    cp, h, s, dcp = np.empty(K), np.empty(K), np.empty(K), np.empty(K)
+    th = np.empty((4, K))
     for i in range(T.shape[0]):
-        species_thermo(nasa, T[i], cp, h, s, dcp)
+        species_thermo(nasa, T[i], th)
         c = 0.0
         e = 0.0
         for k in range(K):
-            c += Y[i, k] * cp[k] / W[k]
-            e += Y[i, k] * h[k] / W[k]
+            c += Y[i, k] * th[0, k] / W[k]
+            e += Y[i, k] * th[1, k] / W[k]
         cp_out[i] = GAS_CONSTANT * c
         h_out[i] = GAS_CONSTANT * T[i] * e
