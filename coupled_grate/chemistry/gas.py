@@ -32,3 +32,18 @@ def solution(name: str, yaml: str | None = None):
     if yaml is not None:
         return ct.Solution(yaml=yaml)
     return ct.Solution(mechanism_path(name))
+
+
+def reactor_for(name: str, **tolerances):
+    """The split-step reactor of a mechanism: the compiled StiffReactor where the compiled path
+    takes the mechanism (global reactions), else Cantera's reactors (detailed mechanisms such as
+    GRI-Mech 3.0: correct, but about a millisecond per cell and step). `tolerances`: rtol, atol."""
+    from .cantera_reactors import CanteraReactors
+    from .rates import CompiledMechanism, UnsupportedMechanism
+    from .reactor import StiffReactor
+    gas = solution(name)
+    try:
+        mechanism = CompiledMechanism(gas)
+    except UnsupportedMechanism:
+        return CanteraReactors(gas, **tolerances)
+    return StiffReactor(mechanism, **tolerances)

@@ -162,3 +162,18 @@ def test_a_step_the_tolerance_cannot_follow_stops_with_a_clear_message():
     Y0 = state(gas, 1400.0, "CH4:1, O2:2, N2:7.52")
     with pytest.raises(RuntimeError, match="cell 0 .* too many steps"):
         StiffReactor(m, rtol=1e-10, atol=1e-16, max_steps=50).advance(np.array([1400.0]), P, Y0[None], 5e-3)
+
+
+def test_a_detailed_mechanism_runs_through_cantera_and_a_global_one_compiled():
+    """GRI-Mech 3.0 takes Cantera's reactors (slowly); its CO burns in hot flue gas like the
+    global schemes' does (within the factor the benchmark co_burnout.py reports)."""
+    from coupled_grate.chemistry.gas import reactor_for
+    assert isinstance(reactor_for("dissertation_global"), StiffReactor)
+    detailed = reactor_for("gri30", rtol=1e-8, atol=1e-15)
+    assert isinstance(detailed, CanteraReactors)
+    gas = solution("gri30")
+    Y0 = state(gas, 1500.0, "CO:0.03, O2:0.06, H2O:0.12, CO2:0.1, N2:0.69")
+    T, Y = detailed.advance(np.array([1500.0, 1500.0]), P, np.array([Y0, Y0]), 0.01)
+    co = gas.species_index("CO")
+    assert np.all(Y[:, co] < 0.01 * Y0[co]) and np.all(T > 1500.0 + 200.0)
+    assert np.abs(element_masses(gas, Y[0]) - element_masses(gas, Y0)).max() < 1e-12
