@@ -85,29 +85,29 @@ def main():
     dt, k = 0.01, args.sample
     ref_T, ref_Y = CanteraReactors(gas, rtol=1e-12, atol=1e-20).advance(T[:k], P[:k], Y[:k], dt)
     rows = []
-    for rtol in (1e-6, 1e-8):
-        reactors = CanteraReactors(gas, rtol=rtol, atol=1e-15)
+    for rtol in (1e-4, 1e-6, 1e-8):                  # atol = 1e-4 rtol for both solvers
+        reactors = CanteraReactors(gas, rtol=rtol, atol=1e-4 * rtol)
         t = best(lambda: reactors.advance(T[:k], P[:k], Y[:k], dt), 1)
         cT, cY = reactors.advance(T[:k], P[:k], Y[:k], dt)
         rows.append(("cantera", rtol, t / k, np.abs(cY - ref_Y).max(), np.abs(cT - ref_T).max()))
-    for rtol in (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
-        reactor = StiffReactor(mech, rtol=rtol, atol=1e-12)
+    for rtol in (1e-3, 1e-4, 3e-5, 1e-5, 1e-6, 1e-7):
+        reactor = StiffReactor(mech, rtol=rtol, atol=1e-4 * rtol)
         reactor.advance(T[:4], P[:4], Y[:4], dt)
         t = best(lambda: reactor.advance(T, P, Y, dt), 1)
         oT, oY = reactor.advance(T[:k], P[:k], Y[:k], dt)
         rows.append(("compiled", rtol, t / n, np.abs(oY - ref_Y).max(), np.abs(oT - ref_T).max(),
                      reactor.steps[:, 0].mean()))
-    print(f"2. one {dt * 1e3:g} ms split step (errors against CVODE rtol 1e-12 on {k} cells):")
+    print(f"2. one {dt * 1e3:g} ms split step, atol = 1e-4 rtol (errors against CVODE rtol 1e-12 on {k} cells):")
     print("   solver     rtol   us/cell  s/{n} cells  max |dY|   max |dT| K  steps/cell".replace("{n}", str(n)))
     for r in rows:
         steps = f"{r[5]:9.1f}" if len(r) > 5 else ""
         print(f"   {r[0]:9s} {r[1]:6.0e} {r[2] * 1e6:8.1f} {r[2] * n:11.3f}  {r[3]:9.2e}  {r[4]:9.2e} {steps}")
+    ours = sorted((o[3], o[2]) for o in rows if o[0] == "compiled")
     for c in (r for r in rows if r[0] == "cantera"):
-        match = [o for o in rows if o[0] == "compiled" and o[3] <= c[3]]
-        if match:
-            o = max(match, key=lambda o: o[1])
-            print(f"   at Cantera rtol {c[1]:.0e}'s accuracy ({c[3]:.1e}): compiled rtol {o[1]:.0e}, "
-                  f"{c[2] / o[2]:.0f} x faster")
+        if ours[0][0] <= c[3] <= ours[-1][0]:          # our cost at Cantera's error, log-log interpolated
+            cost = np.exp(np.interp(np.log(c[3]), np.log([e for e, _ in ours]), np.log([t for _, t in ours])))
+            print(f"   at Cantera rtol {c[1]:.0e}'s error {c[3]:.1e}: compiled {cost * 1e6:.1f} us/cell, "
+                  f"{c[2] / cost:.1f} x faster ({cost * n:.2f} s for {n} cells)")
     if not args.no_figure:
         import matplotlib
         matplotlib.use("Agg")

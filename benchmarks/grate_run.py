@@ -27,6 +27,10 @@ def figures(run_path, name):
     print(report(res))
     inner = np.isfinite(res["P"])
     print(f"grate-averaged P^t = {np.mean(res['P'][inner]):.4g} m/s, M^t = {np.nanmean(res['M']):.4g}")
+    from coupled_grate.bed.mixing import steady_time
+    steady = steady_time(run.time, run.tasks["class_depth"])
+    print("D^L steady (60 s running mean within 0.02 of the last 100 s) from t [s]: "
+          + ", ".join(f"{d * 1e3:.1f} mm {s:.0f}" for d, s in zip(run.grid["classes"], steady)))
     FIGURES.mkdir(parents=True, exist_ok=True)
     for path in (plot_mixing_along_grate(run, FIGURES, res, f"{name}_mixing.png"),
                  plot_class_depths(run, FIGURES, f"{name}_depths.png")):

@@ -186,3 +186,26 @@ def residence_times(outflow, diameters, edges=None):
         out[float(dc)] = dict(n=len(tc), mean=float(tc.mean()) if len(tc) else math.nan,
                               std=float(tc.std()) if len(tc) else math.nan, times=tc, histogram=hist, edges=edges)
     return out
+
+
+def steady_time(t, values, window=60.0, tolerance=0.02, final=100.0):
+    """When a record (t, values) has reached its steady state: the first time after which its
+    running mean over `window` [s] stays within `tolerance` of its mean over the last `final` [s]
+    (the average class depths D^L of Eq. 4-29: the dissertation's "reaches a steady state").
+    Per column of values (n_t, n); nan for a column that never settles or has no values."""
+    t = np.asarray(t, float)
+    v = np.asarray(values, float).reshape(len(t), -1)
+    if len(t) < 2:
+        return np.full(v.shape[1], math.nan)
+    w = max(1, int(round(window / np.median(np.diff(t)))))
+    out = np.full(v.shape[1], math.nan)
+    last = t >= t[-1] - final
+    for c in range(v.shape[1]):
+        col = v[:, c]
+        if not np.isfinite(col[last]).any():
+            continue
+        target = np.nanmean(col[last])
+        mean = np.array([np.nanmean(col[max(0, k - w + 1):k + 1]) for k in range(len(t))])   # trailing window
+        off = np.flatnonzero(~(np.abs(mean - target) <= tolerance))
+        out[c] = t[0] if len(off) == 0 else (t[off[-1] + 1] if off[-1] + 1 < len(t) else math.nan)
+    return out

@@ -145,7 +145,7 @@ def _cells(T, P, C):
             np.ascontiguousarray(np.broadcast_to(np.asarray(P, float), (n,))), C)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _factor(c, o, eps):
     """F(C, o) and dF/dC (module docstring)."""
     if o == 1.0:
@@ -167,7 +167,7 @@ def _factor(c, o, eps):
     return f, o * f / c
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _rate_constant(mi, mf, r, lnT, T, lnP, K):
     """k_f and d ln k_f / dT of reaction r."""
     if mi[r, KIND] == ARRHENIUS:
@@ -188,7 +188,7 @@ def _rate_constant(mi, mf, r, lnT, T, lnP, K):
     return math.exp(lk0 + w * (lk1 - lk0)), d0 + w * (d1 - d0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def cell_rates(T, P, c, mech, eps, wdot, dC, dT, jac, have_thermo, wk):
     """One cell: wdot [kmol/(m3 s)] into `wdot`; with `jac`, dwdot/dC into dC (K, K) and dwdot/dT
     into dT (K,). wk (6, K): rows 0-3 the species thermo at T (thermo.species_thermo), computed
@@ -262,7 +262,7 @@ def cell_rates(T, P, c, mech, eps, wdot, dC, dT, jac, have_thermo, wk):
                 dC[mi[r, ni + e], j] -= mf[r, nv + e] * dq
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy", parallel=True)
 def rates_parallel(T, P, C, mech, eps, wdot):
     n, K = C.shape
     for i in prange(n):
@@ -271,7 +271,7 @@ def rates_parallel(T, P, C, mech, eps, wdot):
         cell_rates(T[i], P[i], C[i], mech, eps, wdot[i], dC, wk[0], False, False, wk)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rates_serial(T, P, C, mech, eps, wdot):
     n, K = C.shape
     wk = np.empty((6, K))
@@ -280,7 +280,7 @@ def rates_serial(T, P, C, mech, eps, wdot):
         cell_rates(T[i], P[i], C[i], mech, eps, wdot[i], dC, wk[0], False, False, wk)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy", parallel=True)
 def jacobian_parallel(T, P, C, mech, eps, wdot, dC, dT):
     n, K = C.shape
     for i in prange(n):
@@ -288,7 +288,7 @@ def jacobian_parallel(T, P, C, mech, eps, wdot, dC, dT):
         cell_rates(T[i], P[i], C[i], mech, eps, wdot[i], dC[i], dT[i], True, False, wk)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def jacobian_serial(T, P, C, mech, eps, wdot, dC, dT):
     n, K = C.shape
     wk = np.empty((6, K))

@@ -50,7 +50,7 @@ FAILURES = {TOO_MANY_STEPS: "too many steps", STEP_TOO_SMALL: "the step fell bel
             NOT_FINITE: "a non-finite state"}
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _system(y, P, mech, eps, f, J, jac, w, C, wdot, dC, dT):
     """f = dy/dt of (1) and, with `jac`, J = df/dy; w: work (6, K), rows 0-3 the species thermo
     (cp/R, h/RT, s/R, d(cp/R)/dT)."""
@@ -60,17 +60,21 @@ def _system(y, P, mech, eps, f, J, jac, w, C, wdot, dC, dT):
     species_thermo(nasa, T, w)
     inv_wbar = 0.0
     for k in range(K):
-        inv_wbar += y[k] / W[k]
+        C[k] = y[k] / W[k]                    # moles per kg, then concentrations
+        inv_wbar += C[k]
     rho = P / (GAS_CONSTANT * T * inv_wbar)
-    for k in range(K):
-        C[k] = rho * y[k] / W[k]
-    cell_rates(T, P, C, mech, eps, wdot, dC, dT, jac, True, w)
+    inv_rho = 1.0 / rho
     cp = 0.0
+    for k in range(K):
+        cp += w[0, k] * C[k]
+        C[k] *= rho
+    cp *= GAS_CONSTANT
+    cell_rates(T, P, C, mech, eps, wdot, dC, dT, jac, True, w)
     q = 0.0                                   # sum_k e_k f_k, e_k = h_k / W_k [J/kg]
     for k in range(K):
-        f[k] = W[k] * wdot[k] / rho
-        cp += GAS_CONSTANT * w[0, k] * y[k] / W[k]
-        q += GAS_CONSTANT * T * w[1, k] * wdot[k] / rho
+        f[k] = W[k] * wdot[k] * inv_rho
+        q += w[1, k] * wdot[k]
+    q *= GAS_CONSTANT * T * inv_rho
     f[K] = -q / cp
     if not jac:
         return
@@ -100,7 +104,7 @@ def _system(y, P, mech, eps, f, J, jac, w, C, wdot, dC, dT):
             J[K, K] = -s / cp + q * dcp_dT / (cp * cp)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _enthalpy(y, W, nasa, w):
     """Mass-specific h [J/kg] and cp [J/(kg K)] of the state y (Y, T)."""
     K = W.shape[0]
@@ -114,7 +118,7 @@ def _enthalpy(y, W, nasa, w):
     return GAS_CONSTANT * T * h, GAS_CONSTANT * cp
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _project_temperature(y, h0, W, nasa, w):
     """T of y set so the mixture's enthalpy is h0 again (Newton): the adiabatic reactor keeps its
     enthalpy to round-off, not only to the integration tolerance."""
@@ -127,7 +131,7 @@ def _project_temperature(y, h0, W, nasa, w):
             return
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _lu(a, piv):
     """In-place LU with partial pivoting of the square matrix a; False if singular."""
     n = a.shape[0]
@@ -152,7 +156,7 @@ def _lu(a, piv):
     return True
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _solve(a, piv, b):
     n = a.shape[0]
     for k in range(n):
@@ -168,7 +172,7 @@ def _solve(a, piv, b):
         b[i] /= a[i, i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate_cell(y, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_steps):
     """Advance y (K + 1: Y, T) by dt [s] at pressure P; h: first step to try [s]. Returns (status,
     the step the error control asks for next, steps taken, steps rejected)."""
@@ -263,7 +267,7 @@ def integrate_cell(y, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_ste
     return OK, h_free, steps, rejected
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy", parallel=True)
 def integrate_cells(Yt, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_steps, status, steps):
     """Every cell (rows of Yt: Y, T) by dt; h (n,): first steps in, the next ones asked for out."""
     for i in prange(Yt.shape[0]):

@@ -28,13 +28,13 @@ def nasa_table(gas) -> np.ndarray:
     return np.array(rows)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _coefficients(nasa, k, T):
     o = 1 if T > nasa[k, 0] else 8
     return nasa[k, o], nasa[k, o + 1], nasa[k, o + 2], nasa[k, o + 3], nasa[k, o + 4], nasa[k, o + 5], nasa[k, o + 6]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def species_thermo(nasa, T, out):
     """Per species at T [K] into rows of out: 0 cp/R, 1 h/(R T), 2 s/R, 3 d(cp/R)/dT [1/K]."""
     lnT = math.log(T)
@@ -46,7 +46,7 @@ def species_thermo(nasa, T, out):
         out[3, k] = a2 + T * (2.0 * a3 + T * (3.0 * a4 + T * 4.0 * a5))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def mixture_thermo(nasa, W, T, Y, cp_out, h_out):
     """Mass-specific cp [J/(kg K)] and h [J/kg] of mixtures: T (n,) [K], Y (n, K) mass fractions."""
     K = nasa.shape[0]

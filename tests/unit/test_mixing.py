@@ -98,3 +98,20 @@ def test_grate_frame_turns_a_grate_line_into_the_x_axis():
     xg, yg = mixing.grate_frame(X, -X * np.tan(angle), angle)
     np.testing.assert_allclose(yg, 0.0, atol=1e-12)
     np.testing.assert_allclose(xg, X / np.cos(angle), rtol=1e-12)
+
+
+def test_a_signal_that_settles_at_150_s_is_steady_from_150_s_plus_the_window():
+    """D^L rising linearly from 0.4 to 0.7 over 0-150 s, then constant. For 150 < T < 210 s the
+    trailing 60 s window holds L = 210 - T seconds of ramp, whose deficit averages
+    (0.3 / 150) L^2 / (2 * 60): it falls to the tolerance 0.02 at L = sqrt(1200), T = 175.4 s
+    (to one record, 2 s; with a +-0.005 ripple to two)."""
+    import math
+
+    from coupled_grate.bed.mixing import steady_time
+    t = np.arange(0.0, 600.01, 2.0)
+    d = np.where(t < 150.0, 0.4 + 0.3 * t / 150.0, 0.7)
+    noisy = d + 0.005 * np.sin(t)
+    got = steady_time(t, np.column_stack([d, noisy, np.full_like(t, np.nan)]))
+    expected = 150.0 + 60.0 - math.sqrt(0.02 * 2 * 150 * 60 / 0.3)
+    assert abs(got[0] - expected) <= 2.0 and abs(got[1] - expected) <= 4.0
+    assert np.isnan(got[2])
