@@ -90,7 +90,7 @@ def main():
         t = best(lambda: reactors.advance(T[:k], P[:k], Y[:k], dt), 1)
         cT, cY = reactors.advance(T[:k], P[:k], Y[:k], dt)
         rows.append(("cantera", rtol, t / k, np.abs(cY - ref_Y).max(), np.abs(cT - ref_T).max()))
-    for rtol in (1e-3, 1e-4, 3e-5, 1e-5, 1e-6, 1e-7):
+    for rtol in (3e-3, 1e-3, 1e-4, 3e-5, 1e-5, 1e-6, 1e-7):
         reactor = StiffReactor(mech, rtol=rtol, atol=1e-4 * rtol)
         reactor.advance(T[:4], P[:4], Y[:4], dt)
         t = best(lambda: reactor.advance(T, P, Y, dt), 1)

@@ -16,8 +16,9 @@ their coefficients: RODAS3 (4 stages, order 3, stiffly accurate, L-stable; defau
 weighted RMS error, scale atol + rtol |y| (atol_T for T), is at most 1 and no mass fraction falls
 below -atol; otherwise it is repeated with a shorter step (nothing is clipped). Rosenbrock stages
 are linear in f and J, so sum_k Y_k and each element's mass stay as they were to round-off
-(the rows of J that sum them vanish exactly); after each step T is set by Newton so that the
-mixture's enthalpy is the initial one, so energy is kept to round-off too.
+(the rows of J that sum them vanish exactly); at the end of dt T is set by Newton so that the
+mixture's enthalpy is the initial one (a correction within the tolerance), so energy is kept to
+round-off too.
 """
 from __future__ import annotations
 
@@ -51,9 +52,10 @@ FAILURES = {TOO_MANY_STEPS: "too many steps", STEP_TOO_SMALL: "the step fell bel
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _system(y, P, mech, eps, f, J, jac, w, C, wdot, dC, dT):
-    """f = dy/dt of (1) and, with `jac`, J = df/dy; w: work (6, K), rows 0-3 the species thermo
-    (cp/R, h/RT, s/R, d(cp/R)/dT)."""
+def _system(y, P, mech, active, eps, f, J, jac, w, C, wdot, dC, dT):
+    """f = dy/dt of (1) and, with `jac`, J = df/dy in the rows and columns of the `active`
+    components (the others' rows vanish, their columns are not used); w: work (6, K), rows 0-3 the
+    species thermo (cp/R, h/RT, s/R, d(cp/R)/dT)."""
     W, nasa = mech[0], mech[1]
     K = W.shape[0]
     T = y[K]
@@ -80,28 +82,37 @@ def _system(y, P, mech, eps, f, J, jac, w, C, wdot, dC, dT):
         return
     wbar = 1.0 / inv_wbar
     dcp_dT = 0.0
+    X, iW, e = w[2], w[4], w[5]               # s/R (row 2) is not needed past the rates
     for k in range(K):
-        dcp_dT += GAS_CONSTANT * w[3, k] * y[k] / W[k]
-    for k in range(K):
+        iW[k] = 1.0 / W[k]
+        X[k] = y[k] * wbar * iW[k]
+        e[k] = GAS_CONSTANT * T * w[1, k] * iW[k]          # h_k / W_k [J/kg]
+        dcp_dT += GAS_CONSTANT * w[3, k] * y[k] * iW[k]
+    m = active.shape[0] - 1                   # active species; T is active[m] = K
+    for a in range(m):
+        k = active[a]
         jx = 0.0                              # sum_l J_kl X_l
         jc = 0.0                              # sum_l J_kl C_l
         for l in range(K):
-            jx += dC[k, l] * y[l] * wbar / W[l]
+            jx += dC[k, l] * X[l]
             jc += dC[k, l] * C[l]
-        base = wdot[k] * wbar / rho - jx
-        for j in range(K):
-            J[k, j] = W[k] / W[j] * (dC[k, j] + base)
-        J[k, K] = W[k] / rho * (dT[k] - jc / T + wdot[k] / T)
-    for j in range(K + 1):
+        base = wdot[k] * wbar * inv_rho - jx
+        for b in range(m):
+            j = active[b]
+            J[k, j] = W[k] * iW[j] * (dC[k, j] + base)
+        J[k, K] = W[k] * inv_rho * (dT[k] - jc / T + wdot[k] / T)
+    inv_cp = 1.0 / cp
+    for b in range(m + 1):
+        j = active[b]
         s = 0.0
-        for k in range(K):
-            s += GAS_CONSTANT * T * w[1, k] / W[k] * J[k, j]
+        for a in range(m):
+            s += e[active[a]] * J[active[a], j]
         if j < K:
-            J[K, j] = -s / cp + q * GAS_CONSTANT * w[0, j] / W[j] / (cp * cp)
+            J[K, j] = (-s + q * GAS_CONSTANT * w[0, j] * iW[j] * inv_cp) * inv_cp
         else:
             for k in range(K):
-                s += GAS_CONSTANT * w[0, k] / W[k] * f[k]
-            J[K, K] = -s / cp + q * dcp_dT / (cp * cp)
+                s += GAS_CONSTANT * w[0, k] * iW[k] * f[k]
+            J[K, K] = (-s + q * dcp_dT * inv_cp) * inv_cp
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -132,8 +143,9 @@ def _project_temperature(y, h0, W, nasa, w):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _lu(a, piv):
-    """In-place LU with partial pivoting of the square matrix a; False if singular."""
+def _lu(a, piv, dinv):
+    """In-place LU with partial pivoting of the square matrix a, the reciprocal pivots into dinv;
+    False if singular."""
     n = a.shape[0]
     for k in range(n):
         p = k
@@ -147,8 +159,10 @@ def _lu(a, piv):
         if p != k:
             for j in range(n):
                 a[k, j], a[p, j] = a[p, j], a[k, j]
+        inv = 1.0 / a[k, k]
+        dinv[k] = inv
         for i in range(k + 1, n):
-            a[i, k] /= a[k, k]
+            a[i, k] *= inv
             m = a[i, k]
             if m != 0.0:
                 for j in range(k + 1, n):
@@ -157,7 +171,7 @@ def _lu(a, piv):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _solve(a, piv, b):
+def _solve(a, piv, dinv, b):
     n = a.shape[0]
     for k in range(n):
         p = piv[k]
@@ -169,21 +183,26 @@ def _solve(a, piv, b):
     for i in range(n - 1, -1, -1):
         for j in range(i + 1, n):
             b[i] -= a[i, j] * b[j]
-        b[i] /= a[i, i]
+        b[i] *= dinv[i]
 
 
 @njit(cache=True, error_model="numpy")
-def integrate_cell(y, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_steps):
-    """Advance y (K + 1: Y, T) by dt [s] at pressure P; h: first step to try [s]. Returns (status,
-    the step the error control asks for next, steps taken, steps rejected)."""
+def integrate_cell(y, P, dt, h, arrays, active, eps, rtol, atol, atol_T, method, max_steps):
+    """Advance y (K + 1: Y, T) by dt [s] at pressure P; h: first step to try [s] (0: estimated from
+    the initial rates); active: the
+    components that react (species in some reaction, and T last): an inert species has a zero
+    row in f and J, so its stage increments vanish and the linear algebra leaves it out. Returns
+    (status, the step the error control asks for next, steps taken, steps rejected)."""
     stages, gamma, order = int(method[0]), method[1], method[2]
     A, Cc, M, E, new_f = method[3:9], method[9:15], method[15:19], method[19:23], method[23:27]
     n = y.shape[0]
     K = n - 1
+    m = active.shape[0]
     f0, fs = np.empty(n), np.empty(n)
-    Jm, G = np.empty((n, n)), np.empty((n, n))
-    piv = np.empty(n, np.int64)
-    ks = np.empty((stages, n))
+    Jm, G = np.empty((n, n)), np.empty((m, m))
+    piv = np.empty(m, np.int64)
+    dinv = np.empty(m)
+    ks = np.empty((stages, m))
     ynew, ys = np.empty(n), np.empty(n)
     w = np.empty((6, K))
     C, wdot, dTk = np.empty(K), np.empty(K), np.empty(K)
@@ -192,24 +211,34 @@ def integrate_cell(y, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_ste
     t = 0.0
     steps = rejected = 0
     h_free = h                                # the step the error control asks for
+    h_acc = err_acc = 0.0                     # the last accepted step and its error
     while t < dt:
         if steps + rejected >= max_steps:
             return TOO_MANY_STEPS, h_free, steps, rejected
-        h = min(h_free, dt - t)
+        _system(y, P, arrays, active, eps, f0, Jm, True, w, C, wdot, dC, dTk)
+        if h_free <= 0.0:                     # no step known: Hairer & Wanner's 0.01 |y| / |f| in the error norm
+            d0 = d1 = 0.0
+            for a in range(m):
+                i = active[a]
+                sc = (atol_T if i == K else atol) + rtol * abs(y[i])
+                d0 += (y[i] / sc) ** 2
+                d1 += (f0[i] / sc) ** 2
+            h_free = dt if d1 <= 1e-10 * d0 / (dt * dt) else min(dt, 0.01 * math.sqrt(d0 / d1))
+        last = h_free >= dt - t               # this step ends the interval: land on dt exactly
+        h = dt - t if last else h_free
         truncated = h < h_free
-        _system(y, P, arrays, eps, f0, Jm, True, w, C, wdot, dC, dTk)
         while True:
             if h < 1e-14 * dt:
                 return STEP_TOO_SMALL, h, steps, rejected
-            for i in range(n):
-                for j in range(n):
-                    G[i, j] = -Jm[i, j]
-                G[i, i] += 1.0 / (h * gamma)
-            if not _lu(G, piv):
+            for a in range(m):
+                for b in range(m):
+                    G[a, b] = -Jm[active[a], active[b]]
+                G[a, a] += 1.0 / (h * gamma)
+            if not _lu(G, piv, dinv):
                 h *= 0.25
                 rejected += 1
                 continue
-            a = 0
+            o = 0
             for s in range(stages):
                 if s == 0:
                     for i in range(n):
@@ -218,27 +247,29 @@ def integrate_cell(y, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_ste
                     for i in range(n):
                         ys[i] = y[i]
                     for j in range(s):
-                        for i in range(n):
-                            ys[i] += A[a + j] * ks[j, i]
+                        for a in range(m):
+                            ys[active[a]] += A[o + j] * ks[j, a]
                     if ys[K] <= 0.0 or not math.isfinite(ys[K]):
                         break
-                    _system(ys, P, arrays, eps, fs, Jm, False, w, C, wdot, dC, dTk)
-                for i in range(n):
-                    ks[s, i] = fs[i]
+                    _system(ys, P, arrays, active, eps, fs, Jm, False, w, C, wdot, dC, dTk)
+                for a in range(m):
+                    ks[s, a] = fs[active[a]]
                 for j in range(s):
-                    c = Cc[a + j] / h
-                    for i in range(n):
-                        ks[s, i] += c * ks[j, i]
-                a += s
-                _solve(G, piv, ks[s])
+                    c = Cc[o + j] / h
+                    for a in range(m):
+                        ks[s, a] += c * ks[j, a]
+                o += s
+                _solve(G, piv, dinv, ks[s])
             err = 0.0
             bad = False
             for i in range(n):
                 ynew[i] = y[i]
+            for a in range(m):
+                i = active[a]
                 e = 0.0
                 for s in range(stages):
-                    ynew[i] += M[s] * ks[s, i]
-                    e += E[s] * ks[s, i]
+                    ynew[i] += M[s] * ks[s, a]
+                    e += E[s] * ks[s, a]
                 if not math.isfinite(ynew[i]):
                     bad = True
                 big = max(abs(y[i]), abs(ynew[i]))
@@ -246,32 +277,38 @@ def integrate_cell(y, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_ste
                 err += (e / sc) ** 2
                 if i < K and ynew[i] < -atol:
                     bad = True
-            err = math.sqrt(err / n)
+            err = math.sqrt(err / m)
             if bad or not math.isfinite(err):
                 err = 1e10
             if err <= 1.0:
-                t += h
+                t = dt if last else t + h
                 for i in range(n):
                     y[i] = ynew[i]
-                _project_temperature(y, h0, arrays[0], arrays[1], w)
                 steps += 1
-                grown = h * (min(5.0, max(0.2, 0.9 * err ** (-1.0 / order))) if err > 0.0 else 5.0)
+                e = max(err, 1e-10)
+                fac = max(0.2, min(5.0, 0.9 * e ** (-1.0 / order)))
+                if h_acc > 0.0:                   # Gustafsson's predictive control (Hairer & Wanner IV.8)
+                    fac = min(fac, max(0.2, min(5.0, 0.9 * (h / h_acc) * (err_acc / (e * e)) ** (1.0 / order))))
+                h_acc, err_acc = h, e
+                grown = h * fac
                 h_free = max(grown, h_free) if truncated else grown
                 break
             rejected += 1
             h *= max(0.1, 0.9 * err ** (-1.0 / order))
-            truncated = False
+            truncated = last = False
     for i in range(n):
         if not math.isfinite(y[i]):
             return NOT_FINITE, h_free, steps, rejected
+    _project_temperature(y, h0, arrays[0], arrays[1], w)
     return OK, h_free, steps, rejected
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def integrate_cells(Yt, P, dt, h, arrays, eps, rtol, atol, atol_T, method, max_steps, status, steps):
+def integrate_cells(Yt, P, dt, h, arrays, active, eps, rtol, atol, atol_T, method, max_steps, status, steps):
     """Every cell (rows of Yt: Y, T) by dt; h (n,): first steps in, the next ones asked for out."""
     for i in prange(Yt.shape[0]):
-        st, hl, ns, nr = integrate_cell(Yt[i], P[i], dt, h[i], arrays, eps, rtol, atol, atol_T, method, max_steps)
+        st, hl, ns, nr = integrate_cell(Yt[i], P[i], dt, h[i], arrays, active, eps, rtol, atol, atol_T, method,
+                                        max_steps)
         status[i], h[i], steps[i, 0], steps[i, 1] = st, hl, ns, nr
 
 
@@ -286,13 +323,15 @@ class StiffReactor:
         if method not in METHODS:
             raise ValueError(f"reactor method {method!r}: allowed {', '.join(METHODS)}")
         self.mechanism, self.method = mechanism, METHODS[method]
+        K = len(mechanism.species)
+        self.active = np.append(np.flatnonzero(np.any(mechanism.nu != 0.0, axis=0)), K).astype(np.int64)
         self.rtol, self.atol, self.atol_T, self.eps, self.max_steps = rtol, atol, atol_T, eps, max_steps
         self.steps = None
 
     def advance(self, T, P, Y, dt, h=None):
         """(T (n,), Y (n, K)) after dt [s] of reaction at P [Pa] (scalar or (n,)); h: first steps
-        (n,) to try, e.g. the last call's `self.h` (default dt). RuntimeError naming the cells that
-        failed."""
+        (n,) to try, e.g. the last call's `self.h` (default: estimated per cell from its initial
+        rates). RuntimeError naming the cells that failed."""
         Y = np.atleast_2d(np.asarray(Y, float))
         n, K = Y.shape
         T = np.broadcast_to(np.asarray(T, float), (n,))
@@ -300,9 +339,9 @@ class StiffReactor:
         Yt = np.empty((n, K + 1))
         Yt[:, :K], Yt[:, K] = Y, T
         P = np.ascontiguousarray(np.broadcast_to(np.asarray(P, float), (n,)))
-        self.h = np.full(n, float(dt)) if h is None else np.array(h, float)
+        self.h = np.zeros(n) if h is None else np.array(h, float)
         status, self.steps = np.zeros(n, np.int64), np.zeros((n, 2), np.int64)
-        integrate_cells(Yt, P, float(dt), self.h, self.mechanism.arrays, self.eps, self.rtol, self.atol,
+        integrate_cells(Yt, P, float(dt), self.h, self.mechanism.arrays, self.active, self.eps, self.rtol, self.atol,
                         self.atol_T, self.method, self.max_steps, status, self.steps)
         failed = np.flatnonzero(status)
         if len(failed):
