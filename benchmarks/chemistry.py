@@ -87,13 +87,13 @@ def main():
     rows = []
     for rtol in (1e-4, 1e-6, 1e-8):                  # atol = 1e-4 rtol for both solvers
         reactors = CanteraReactors(gas, rtol=rtol, atol=1e-4 * rtol)
-        t = best(lambda: reactors.advance(T[:k], P[:k], Y[:k], dt), 1)
+        t = best(lambda: reactors.advance(T[:k], P[:k], Y[:k], dt), 3)
         cT, cY = reactors.advance(T[:k], P[:k], Y[:k], dt)
         rows.append(("cantera", rtol, t / k, np.abs(cY - ref_Y).max(), np.abs(cT - ref_T).max()))
     for rtol in (3e-3, 1e-3, 1e-4, 3e-5, 1e-5, 1e-6, 1e-7):
         reactor = StiffReactor(mech, rtol=rtol, atol=1e-4 * rtol)
         reactor.advance(T[:4], P[:4], Y[:4], dt)
-        t = best(lambda: reactor.advance(T, P, Y, dt), 1)
+        t = best(lambda: reactor.advance(T, P, Y, dt), 3)
         oT, oY = reactor.advance(T[:k], P[:k], Y[:k], dt)
         rows.append(("compiled", rtol, t / n, np.abs(oY - ref_Y).max(), np.abs(oT - ref_T).max(),
                      reactor.steps[:, 0].mean()))
