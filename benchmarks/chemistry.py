@@ -90,32 +90,36 @@ def main():
         t = best(lambda: reactors.advance(T[:k], P[:k], Y[:k], dt), 3)
         cT, cY = reactors.advance(T[:k], P[:k], Y[:k], dt)
         rows.append(("cantera", rtol, t / k, np.abs(cY - ref_Y).max(), np.abs(cT - ref_T).max()))
-    for rtol in (3e-3, 1e-3, 1e-4, 3e-5, 1e-5, 1e-6, 1e-7):
-        reactor = StiffReactor(mech, rtol=rtol, atol=1e-4 * rtol)
-        reactor.advance(T[:4], P[:4], Y[:4], dt)
-        t = best(lambda: reactor.advance(T, P, Y, dt), 3)
-        oT, oY = reactor.advance(T[:k], P[:k], Y[:k], dt)
-        rows.append(("compiled", rtol, t / n, np.abs(oY - ref_Y).max(), np.abs(oT - ref_T).max(),
-                     reactor.steps[:, 0].mean()))
+    for method, tolerances in (("rodas3", (3e-3, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7)),
+                               ("rodas4", (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7))):
+        for rtol in tolerances:
+            reactor = StiffReactor(mech, rtol=rtol, atol=1e-4 * rtol, method=method)
+            reactor.advance(T[:4], P[:4], Y[:4], dt)
+            t = best(lambda: reactor.advance(T, P, Y, dt), 3)
+            oT, oY = reactor.advance(T[:k], P[:k], Y[:k], dt)
+            rows.append((method, rtol, t / n, np.abs(oY - ref_Y).max(), np.abs(oT - ref_T).max(),
+                         reactor.steps[:, 0].mean()))
     print(f"2. one {dt * 1e3:g} ms split step, atol = 1e-4 rtol (errors against CVODE rtol 1e-12 on {k} cells):")
     print("   solver     rtol   us/cell  s/{n} cells  max |dY|   max |dT| K  steps/cell".replace("{n}", str(n)))
     for r in rows:
         steps = f"{r[5]:9.1f}" if len(r) > 5 else ""
         print(f"   {r[0]:9s} {r[1]:6.0e} {r[2] * 1e6:8.1f} {r[2] * n:11.3f}  {r[3]:9.2e}  {r[4]:9.2e} {steps}")
-    ours = sorted((o[3], o[2]) for o in rows if o[0] == "compiled")
-    for c in (r for r in rows if r[0] == "cantera"):
-        if ours[0][0] <= c[3] <= ours[-1][0]:          # our cost at Cantera's error, log-log interpolated
-            cost = np.exp(np.interp(np.log(c[3]), np.log([e for e, _ in ours]), np.log([t for _, t in ours])))
-            print(f"   at Cantera rtol {c[1]:.0e}'s error {c[3]:.1e}: compiled {cost * 1e6:.1f} us/cell, "
-                  f"{c[2] / cost:.1f} x faster ({cost * n:.2f} s for {n} cells)")
+    for method in ("rodas3", "rodas4"):
+        ours = sorted((o[3], o[2]) for o in rows if o[0] == method)
+        for c in (r for r in rows if r[0] == "cantera"):
+            if ours[0][0] <= c[3] <= ours[-1][0]:          # our cost at Cantera's error, log-log interpolated
+                cost = np.exp(np.interp(np.log(c[3]), np.log([e for e, _ in ours]), np.log([t for _, t in ours])))
+                print(f"   {method} at Cantera rtol {c[1]:.0e}'s error {c[3]:.1e}: {cost * 1e6:.1f} us/cell, "
+                      f"{c[2] / cost:.1f} x faster ({cost * n:.2f} s for {n} cells)")
     if not args.no_figure:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(6, 4))
-        for name, mark in (("compiled", "o-"), ("cantera", "s--")):
+        for name, mark in (("rodas3", "o-"), ("rodas4", "^-"), ("cantera", "s--")):
             rs = [r for r in rows if r[0] == name]
-            ax.loglog([r[2] * 1e6 for r in rs], [r[3] for r in rs], mark, label=f"{name} reactor")
+            ax.loglog([r[2] * 1e6 for r in rs], [r[3] for r in rs], mark,
+                      label="Cantera (CVODE)" if name == "cantera" else f"compiled {name.upper()}")
             for r in rs:
                 ax.annotate(f"{r[1]:.0e}", (r[2] * 1e6, r[3]), fontsize=7)
         ax.set_xlabel("cost per cell for a 10 ms step [us]")

@@ -11,8 +11,9 @@ dwdot/dT and the NASA7 cp and dcp/dT: with X the mole fractions and Wbar the mea
 and the energy row by the chain rule (see `_system`).
 
 Integrator: Rosenbrock methods in the form of Sandu et al. (1997), Atmos. Environ. 31:3459, with
-their coefficients: RODAS3 (4 stages, order 3, stiffly accurate, L-stable; default) and ROS2
-(2 stages, order 2, L-stable), each with an embedded error estimate. A step is accepted when the
+their coefficients: RODAS4 (default; Hairer & Wanner 1996's RODAS: 6 stages, order 4, stiffly accurate,
+L-stable), RODAS3 (4 stages, order 3) and ROS2 (2 stages, order 2, L-stable), each with an
+embedded error estimate. A step is accepted when the
 weighted RMS error, scale atol + rtol |y| (atol_T for T), is at most 1 and no mass fraction falls
 below -atol; otherwise it is repeated with a shorter step (nothing is clipped). Rosenbrock stages
 are linear in f and J, so sum_k Y_k and each element's mass stay as they were to round-off
@@ -30,21 +31,30 @@ from numba import njit, prange
 from .rates import cell_rates
 from .thermo import GAS_CONSTANT, species_thermo
 
+
 def _tableau(stages, gamma, A, C, M, E, new_f, order):
-    """A method as one array: stages, gamma, order, A (6, lower triangle by rows), C (6), M (4),
-    E (4), new_f (4) (up to 4 stages)."""
-    t = np.zeros(27)
+    """A method as one array: stages, gamma, order, A (15, lower triangle by rows), C (15), M (6),
+    E (6), new_f (6) (up to 6 stages)."""
+    t = np.zeros(51)
     t[0], t[1], t[2] = stages, gamma, order
-    t[3:3 + len(A)], t[9:9 + len(C)] = A, C
-    t[15:15 + stages], t[19:19 + stages], t[23:23 + stages] = M, E, new_f
+    t[3:3 + len(A)], t[18:18 + len(C)] = A, C
+    t[33:33 + stages], t[39:39 + stages], t[45:45 + stages] = M, E, new_f
     return t
 
 
 RODAS3 = _tableau(4, 0.5, (0.0, 2.0, 0.0, 2.0, 0.0, 1.0), (4.0, 1.0, -1.0, 1.0, -1.0, -8.0 / 3.0),
                   (2.0, 0.0, 1.0, 1.0), (0.0, 0.0, 0.0, 1.0), (1, 0, 1, 1), 3.0)
+_R4A = (1.544, 0.9466785280815826, 0.2557011698983284, 3.314825187068521, 2.896124015972201,
+        0.9986419139977817, 1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950)
+RODAS4 = _tableau(6, 0.25, _R4A + _R4A[6:10] + (1.0,),
+                  (-5.6688, -2.430093356833875, -0.2063599157091915, -0.1073529058151375, -9.594562251023355,
+                   -20.47028614809616, 7.496443313967647, -10.24680431464352, -33.99990352819905,
+                   11.70890893206160, 8.083246795921522, -7.981132988064893, -31.52159432874371,
+                   16.31930543123136, -6.058818238834054),
+                  _R4A[6:10] + (1.0, 1.0), (0.0, 0.0, 0.0, 0.0, 0.0, 1.0), (1, 1, 1, 1, 1, 1), 4.0)
 _G2 = 1.0 + 1.0 / math.sqrt(2.0)
 ROS2 = _tableau(2, _G2, (1.0 / _G2,), (-2.0 / _G2,), (1.5 / _G2, 0.5 / _G2), (0.5 / _G2, 0.5 / _G2), (1, 1), 2.0)
-METHODS = {"rodas3": RODAS3, "ros2": ROS2}
+METHODS = {"rodas3": RODAS3, "rodas4": RODAS4, "ros2": ROS2}
 
 OK, TOO_MANY_STEPS, STEP_TOO_SMALL, NOT_FINITE = 0, 1, 2, 3
 FAILURES = {TOO_MANY_STEPS: "too many steps", STEP_TOO_SMALL: "the step fell below 1e-14 of dt",
@@ -194,7 +204,7 @@ def integrate_cell(y, P, dt, h, arrays, active, eps, rtol, atol, atol_T, method,
     row in f and J, so its stage increments vanish and the linear algebra leaves it out. Returns
     (status, the step the error control asks for next, steps taken, steps rejected)."""
     stages, gamma, order = int(method[0]), method[1], method[2]
-    A, Cc, M, E, new_f = method[3:9], method[9:15], method[15:19], method[19:23], method[23:27]
+    A, Cc, M, E, new_f = method[3:18], method[18:33], method[33:39], method[39:45], method[45:51]
     n = y.shape[0]
     K = n - 1
     m = active.shape[0]
@@ -316,9 +326,9 @@ class StiffReactor:
     """Constant-pressure adiabatic reactors, one per cell, of a CompiledMechanism.
 
     rtol, atol: tolerances on the mass fractions (atol_T [K] on T); eps [kmol/m3]: regularisation
-    of orders below one (rates.py); method: 'rodas3' | 'ros2'."""
+    of orders below one (rates.py); method: 'rodas4' | 'rodas3' | 'ros2'."""
 
-    def __init__(self, mechanism, *, rtol=1e-6, atol=1e-12, atol_T=1e-6, eps=1e-12, method="rodas3",
+    def __init__(self, mechanism, *, rtol=1e-6, atol=1e-12, atol_T=1e-6, eps=1e-12, method="rodas4",
                  max_steps=100_000):
         if method not in METHODS:
             raise ValueError(f"reactor method {method!r}: allowed {', '.join(METHODS)}")

@@ -36,15 +36,17 @@ def enthalpy(gas, T, Y):
     return gas.enthalpy_mass
 
 
+@pytest.mark.parametrize("method", ["rodas3", "rodas4", "ros2"])
 @pytest.mark.parametrize("T0", [1000.0, 1300.0, 1600.0])
-def test_co_burnout_matches_cantera(T0):
+def test_co_burnout_matches_cantera(T0, method):
     """Howard's CO rate (Eq. 3-12) in flue gas: after 50 ms the mass fractions equal Cantera's to
-    1e-6 and T to 1e-3 K; sum Y, each element's mass and the enthalpy kept to round-off."""
+    1e-6 and T to 1e-3 K, with each method; sum Y, each element's mass and the enthalpy kept to
+    round-off."""
     m = mechanism("dissertation_global")
     gas = m.gas
     Y0 = state(gas, T0, "CO:0.03, O2:0.06, H2O:0.12, CO2:0.1, N2:0.69")
     Tc, Yc = reference(gas, T0, Y0, 0.05)
-    T, Y = StiffReactor(m, rtol=1e-8, atol=1e-14).advance(np.array([T0]), P, Y0[None], 0.05)
+    T, Y = StiffReactor(m, rtol=1e-8, atol=1e-14, method=method).advance(np.array([T0]), P, Y0[None], 0.05)
     assert np.abs(Y - Yc).max() < 1e-6
     assert abs(T[0] - Tc[0]) < 1e-3
     assert abs(Y.sum() - 1.0) < 1e-14
@@ -152,7 +154,7 @@ def test_bad_states_are_refused_naming_the_cell():
     Y[0, 0] = -0.1
     with pytest.raises(ValueError, match="cell 0 has mass fractions"):
         reactor.advance(np.array([1000.0, 1000.0]), P, Y, 0.01)
-    with pytest.raises(ValueError, match="allowed rodas3, ros2"):
+    with pytest.raises(ValueError, match="allowed rodas3, rodas4, ros2"):
         StiffReactor(m, method="euler")
 
 
@@ -177,3 +179,21 @@ def test_a_detailed_mechanism_runs_through_cantera_and_a_global_one_compiled():
     co = gas.species_index("CO")
     assert np.all(Y[:, co] < 0.01 * Y0[co]) and np.all(T > 1500.0 + 200.0)
     assert np.abs(element_masses(gas, Y[0]) - element_masses(gas, Y0)).max() < 1e-12
+
+
+def test_the_methods_have_their_orders():
+    """Accepted steps per tolerance decade: the step is chosen from an embedded error estimate of
+    order h^p (p the method's order, the estimate being the difference of the order-p solution and
+    an order p - 1 one), so ten times tighter costs 10^(1/p) times the steps: 3.16 for ROS2, 2.15
+    for RODAS3, 1.78 for RODAS4 (CO burnout at 1300 K over 20 ms, rtol 1e-5 to 1e-8; within 10 %).
+    A wrong coefficient drops a method's order and shows here."""
+    m = mechanism("dissertation_global")
+    Y0 = state(m.gas, 1300.0, "CO:0.03, O2:0.06, H2O:0.12, CO2:0.1, N2:0.69")
+    for method, p in (("ros2", 2), ("rodas3", 3), ("rodas4", 4)):
+        steps = []
+        for rtol in (1e-5, 1e-8):
+            reactor = StiffReactor(m, rtol=rtol, atol=1e-6 * rtol, method=method)
+            reactor.advance(np.array([1300.0]), P, Y0[None], 0.02)
+            steps.append(reactor.steps[0, 0])
+        per_decade = (steps[1] / steps[0]) ** (1.0 / 3.0)
+        assert per_decade == pytest.approx(10 ** (1.0 / p), rel=0.1), (method, steps)
