@@ -72,7 +72,8 @@ def mixture_transport(T, P, X, W, visc, cond, diff, mu, lam, D):
         for k in range(K):
             den = 0.0
             for j in range(K):
-                phi = (1.0 + smu[k] / smu[j] * math.sqrt(math.sqrt(W[j] / W[k]))) ** 2 / math.sqrt(8.0 * (1.0 + W[k] / W[j]))
+                phi = ((1.0 + smu[k] / smu[j] * math.sqrt(math.sqrt(W[j] / W[k]))) ** 2
+                       / math.sqrt(8.0 * (1.0 + W[k] / W[j])))
                 den += x[j] * phi
             m += x[k] * muk[k] / den
             lk = sq * _quartic(cond[k], lt)

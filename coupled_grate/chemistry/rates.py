@@ -15,7 +15,8 @@ a stiff integrator fails as the species runs out. With `eps` > 0 such orders are
     F(C, o) = C (C + eps)^(o - 1)        for o < 1,
 equal to C^o to a relative (1 + eps / C)^(o - 1) - 1 for C >> eps, first order below eps (the
 species decays exponentially instead of vanishing in finite time), F(0) = 0 with a finite slope
-eps^(o - 1), continued as C eps^(o - 1) below zero (a round-off deficit is restored, not fed). eps = 0 is Cantera's law exactly (the tests hold it to Cantera to 1e-10).
+eps^(o - 1), continued as C eps^(o - 1) below zero (a round-off deficit is restored, not fed).
+eps = 0 is Cantera's law exactly (the tests hold it to Cantera to 1e-10).
 """
 from __future__ import annotations
 

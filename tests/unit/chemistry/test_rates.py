@@ -58,7 +58,8 @@ def test_the_jacobian_is_the_derivative_of_the_rates(mechanism):
             hi[j] += d
             if C[j] > d:
                 lo[j] -= d
-            fd[:, j] = (mechanism.production_rates(T, P, hi) - mechanism.production_rates(T, P, lo))[0] / (hi[j] - lo[j])
+            w_hi, w_lo = mechanism.production_rates(T, P, hi)[0], mechanism.production_rates(T, P, lo)[0]
+            fd[:, j] = (w_hi - w_lo) / (hi[j] - lo[j])
         check = ~(fractional & (C < 1e-3 * C.sum()))
         assert np.abs(fd[:, check] - dC[0][:, check]).max() <= 1e-5 * max(np.abs(dC[0]).max(), 1e-300)
         dTs = 1e-6 * T
