@@ -80,3 +80,31 @@ def test_a_detailed_mechanism_is_refused_by_the_compiled_path_with_its_reason():
 def test_an_unknown_mechanism_name_lists_what_is_allowed():
     with pytest.raises(ValueError, match="allowed dissertation_global, jones_lindstedt, westbrook_dryer, gri30"):
         mechanism_path("no_such_scheme")
+
+
+def test_a_mechanism_file_of_the_users_own_is_taken_by_path(tmp_path):
+    """A user's Cantera YAML (here: one global CO step of their choosing) runs on the compiled
+    path; a missing file is refused naming what is allowed."""
+    from coupled_grate.chemistry.gas import reactor_for
+    from coupled_grate.chemistry.reactor import StiffReactor
+    path = tmp_path / "my_co.yaml"
+    path.write_text("""
+units: {length: cm, quantity: mol, activation-energy: cal/mol}
+phases:
+- name: gas
+  thermo: ideal-gas
+  elements: [O, C, N, H]
+  species:
+  - gri30.yaml/species: [CO, O2, CO2, N2, H2O]
+  kinetics: gas
+  reactions: all
+  transport: mixture-averaged
+reactions:
+- equation: CO + 0.5 O2 => CO2
+  rate-constant: {A: 2.0e+13, b: 0.0, Ea: 3.0e+04}
+  orders: {CO: 1.0, O2: 0.5}
+""")
+    reactor = reactor_for(str(path))
+    assert isinstance(reactor, StiffReactor) and reactor.mechanism.species == ["CO", "O2", "CO2", "N2", "H2O"]
+    with pytest.raises(ValueError, match="or a Cantera YAML file"):
+        reactor_for(str(tmp_path / "missing.yaml"))
