@@ -1,0 +1,80 @@
+"""The potential flow carries the inflows to the outlet, discretely divergence-free; with it, steady
+1-D advection-diffusion against its exponential solution."""
+import math
+
+import numpy as np
+import pytest
+
+from coupled_grate.freeboard.flow import PotentialFlow
+
+fipy = pytest.importorskip("fipy")
+
+
+def _mask(x):
+    return np.asarray(getattr(x, "value", x), bool)
+
+
+def channel(nx=50, ny=4, L=1.0, v=2.0):
+    mesh = fipy.Grid2D(nx=nx, ny=ny, dx=L / nx, dy=L / nx)
+    inflow = np.where(_mask(mesh.facesLeft), v, 0.0)
+    return mesh, PotentialFlow(mesh, inflow, mesh.facesRight)
+
+
+def test_a_channel_flows_uniformly():
+    mesh, flow = channel()
+    u = np.asarray(flow.velocity.value)
+    interior = _mask(mesh.interiorFaces)
+    vertical = np.abs(np.asarray(mesh.faceNormals)[0]) > 0.5
+    assert np.allclose(u[0, interior & vertical], 2.0, rtol=1e-10)
+    assert np.abs(u[1, interior & vertical]).max() < 1e-10
+
+
+def test_bed_segments_and_a_side_outlet_balance_cell_by_cell():
+    """A furnace 2 m x 3 m: four grate segments blowing 0.5, 1.5, 1.0, 0.2 m/s up through the
+    bottom, the outlet the upper half of the right wall: every cell's net outflow is round-off and
+    the outlet takes the inflow exactly."""
+    mesh = fipy.Grid2D(nx=40, ny=60, dx=0.05, dy=0.05)
+    x, y = np.asarray(mesh.faceCenters)
+    bottom = _mask(mesh.facesBottom)
+    speeds = np.select([x < 0.5, x < 1.0, x < 1.5], [0.5, 1.5, 1.0], 0.2)
+    inflow = np.where(bottom, speeds, 0.0)
+    outlet = _mask(mesh.facesRight) & (y > 1.5)
+    flow = PotentialFlow(mesh, inflow, outlet)
+    area = np.asarray(mesh._faceAreas)
+    q_in = (inflow * area).sum()
+    assert np.abs(flow.cell_net_outflow()).max() < 1e-10 * q_in
+    assert flow.face_flux()[outlet].sum() == pytest.approx(q_in, rel=1e-10)
+
+
+def test_bad_boundaries_are_refused():
+    mesh = fipy.Grid2D(nx=4, ny=4)
+    left = np.where(_mask(mesh.facesLeft), 1.0, 0.0)
+    with pytest.raises(ValueError, match="no outlet"):
+        PotentialFlow(mesh, left, np.zeros(mesh.numberOfFaces, bool))
+    with pytest.raises(ValueError, match="both an inlet and the outlet"):
+        PotentialFlow(mesh, left, mesh.facesLeft)
+
+
+@pytest.mark.parametrize("peclet", [1.0, 5.0, 20.0])
+def test_steady_advection_diffusion_matches_the_exponential_solution(peclet):
+    """u phi' = D phi'', phi(0) = 0, phi(L) = 1: phi = (exp(Pe x / L) - 1) / (exp(Pe) - 1). With the
+    flow's face velocity FiPy's exponential scheme (Patankar 1980) is exact at the cell centres
+    (round-off); the upwind scheme converges at first order."""
+    L, v = 1.0, 1.0
+    D = v * L / peclet
+    errors = {}
+    for scheme in ("exponential", "upwind"):
+        errs = []
+        for nx in (100, 200):
+            mesh, flow = channel(nx=nx, ny=1, L=L, v=v)
+            phi = fipy.CellVariable(mesh=mesh)
+            phi.constrain(0.0, where=mesh.facesLeft)
+            phi.constrain(1.0, where=mesh.facesRight)
+            term = (fipy.ExponentialConvectionTerm if scheme == "exponential" else fipy.UpwindConvectionTerm)
+            (term(coeff=flow.velocity) == fipy.DiffusionTerm(coeff=D)).solve(var=phi)
+            xc = np.asarray(mesh.cellCenters)[0]
+            exact = np.expm1(peclet * xc / L) / math.expm1(peclet)
+            errs.append(np.abs(np.asarray(phi.value) - exact).max())
+        errors[scheme] = errs
+    assert max(errors["exponential"]) < 1e-10
+    assert errors["upwind"][0] / errors["upwind"][1] == pytest.approx(2.0, rel=0.2)
