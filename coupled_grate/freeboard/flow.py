@@ -13,9 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-
-def _array(x):
-    return np.asarray(getattr(x, "value", x))
+from .arrays import array, face_cells
 
 
 class PotentialFlow:
@@ -25,8 +23,8 @@ class PotentialFlow:
         from fipy import CellVariable, DiffusionTerm
         from fipy.solvers.scipy import LinearLUSolver
         inflow = np.asarray(inflow, float)
-        outlet = _array(outlet).astype(bool)
-        exterior = _array(mesh.exteriorFaces).astype(bool)
+        outlet = array(outlet).astype(bool)
+        exterior = array(mesh.exteriorFaces).astype(bool)
         if inflow.shape != (mesh.numberOfFaces,):
             raise ValueError(f"potential flow: inflow has shape {inflow.shape}, the mesh {mesh.numberOfFaces} faces")
         if np.any((inflow != 0.0) & ~exterior) or np.any(outlet & ~exterior):
@@ -37,28 +35,26 @@ class PotentialFlow:
             raise ValueError("potential flow: no outlet face (the gas would have nowhere to go)")
         self.mesh = mesh
         phi = CellVariable(mesh=mesh, value=0.0)
-        normals = _array(mesh.faceNormals)
+        normals = array(mesh.faceNormals)
         inlet = inflow != 0.0
         phi.faceGrad.constrain(-inflow * normals, where=inlet)
         phi.constrain(0.0, where=outlet)
         DiffusionTerm(coeff=1.0).solve(var=phi, solver=LinearLUSolver(tolerance=1e-15, iterations=1))
         self.phi = phi
         self.velocity = phi.faceGrad                   # a FiPy face vector [m/s]
-        self.area = _array(mesh._faceAreas)
+        self.area = array(mesh._faceAreas)
         self.normals = normals
         self.inflow, self.outlet = inflow, outlet
 
     def face_flux(self):
         """u . n A on every face [m2/s per m of depth], n FiPy's face normal."""
-        return (_array(self.velocity) * self.normals).sum(axis=0) * self.area
+        return (array(self.velocity) * self.normals).sum(axis=0) * self.area
 
     def cell_net_outflow(self):
         """Net volume outflow of every cell [m2/s]: zero to round-off."""
         m = self.mesh
         flux = self.face_flux()
-        ids = np.asarray(m.faceCellIDs)
-        first = np.asarray(ids[0].filled(-1) if np.ma.isMaskedArray(ids[0]) else ids[0])
-        second = np.asarray(ids[1].filled(-1) if np.ma.isMaskedArray(ids[1]) else ids[1])
+        first, second = face_cells(m)
         net = np.zeros(m.numberOfCells)
         np.add.at(net, first, flux)                    # the normal points from the first cell out
         inner = second >= 0

@@ -13,12 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .arrays import array, face_cells
+
 SIGMA = 5.670374419e-8                    # W/(m2 K4)
-
-
-def _array(x):
-    """A FiPy mesh quantity as a numpy array (some are variables, some arrays)."""
-    return np.asarray(getattr(x, "value", x))
 
 
 class P1:
@@ -26,25 +23,24 @@ class P1:
 
     def __init__(self, mesh, walls: dict):
         self.mesh = mesh
-        exterior = _array(mesh.exteriorFaces).astype(bool)
+        exterior = array(mesh.exteriorFaces).astype(bool)
         self.walls = {}
         for name, (mask, T_w, eps) in walls.items():
-            mask = _array(mask).astype(bool)
+            mask = array(mask).astype(bool)
             if np.any(mask & ~exterior):
                 raise ValueError(f"radiation wall {name!r}: faces that are not on the boundary")
             if not 0.0 < eps <= 1.0:
                 raise ValueError(f"radiation wall {name!r}: emissivity {eps}, allowed 0 < eps <= 1")
             self.walls[name] = (np.flatnonzero(mask), np.broadcast_to(np.asarray(T_w, float), mask.sum()).copy(),
                                 float(eps))
-        cells = np.asarray(mesh.faceCellIDs)[0]
-        centres = _array(mesh.cellCenters)
-        self.cell_of_face = np.asarray(cells.filled(-1) if np.ma.isMaskedArray(cells) else cells)
-        normals = _array(mesh.faceNormals)
-        faces = _array(mesh.faceCenters)
+        centres = array(mesh.cellCenters)
+        self.cell_of_face = face_cells(mesh)[0]
+        normals = array(mesh.faceNormals)
+        faces = array(mesh.faceCenters)
         gap = faces - centres[:, self.cell_of_face]
         self.distance = np.abs((gap * normals).sum(axis=0))          # cell centre to face, along n
-        self.area = _array(mesh._faceAreas)
-        self.volume = _array(mesh.cellVolumes)
+        self.area = array(mesh._faceAreas)
+        self.volume = array(mesh.cellVolumes)
 
     def solve(self, kappa, T):
         """(G (cells) [W/m2], {wall: n . q on its faces [W/m2], out of the gas}, div q (cells) [W/m3])
