@@ -11,14 +11,16 @@ dwdot/dT and the NASA7 cp and dcp/dT: with X the mole fractions and Wbar the mea
 and the energy row by the chain rule (see `_system`).
 
 Integrator: Rosenbrock methods in the form of Sandu et al. (1997), Atmos. Environ. 31:3459, with
-their coefficients: RODAS4 (default; Hairer & Wanner 1996's RODAS: 6 stages, order 4, stiffly accurate,
-L-stable), RODAS3 (4 stages, order 3) and ROS2 (2 stages, order 2, L-stable), each with an
-embedded error estimate. A step is accepted when the
-weighted RMS error, scale atol + rtol |y| (atol_T for T), is at most 1 and no mass fraction falls
-below -atol; otherwise it is repeated with a shorter step (nothing is clipped). Rosenbrock stages
-are linear in f and J, so sum_k Y_k and each element's mass stay as they were to round-off
-(the rows of J that sum them vanish exactly); at the end of dt T is set by Newton so that the
-mixture's enthalpy is the initial one (a correction within the tolerance), so energy is kept to
+their coefficients: RODAS4 (default; Hairer & Wanner 1996's RODAS: 6 stages, order 4, stiffly
+accurate, L-stable), RODAS3 (4 stages, order 3) and ROS2 (2 stages, order 2, L-stable), each with
+an embedded error estimate (the system is autonomous: no stage times). A step is accepted when the
+weighted RMS error over the reacting components, scale atol + rtol |y| (atol_T for T), is at most 1
+and no mass fraction falls below -atol; otherwise it is repeated shorter (nothing is clipped). The
+first step is Hairer & Wanner's 0.01 |y| / |f| in that norm, later ones by Gustafsson's predictive
+control. Species in no reaction have zero rows in f and J: they stay out of the linear algebra.
+Rosenbrock stages are linear in f and J, so sum_k Y_k and each element's mass stay as they were to
+round-off (the rows of J that sum them vanish exactly); at the end of dt T is set by Newton so that
+the mixture's enthalpy is the initial one (a correction within the tolerance), so energy is kept to
 round-off too.
 """
 from __future__ import annotations
