@@ -1,2 +1,2 @@
-"""The gas space above the bed (issue 6, in progress): so far P1 radiation (radiation.py) and the
-potential flow (flow.py), on FiPy meshes."""
+"""The gas space above the bed (issue 6, in progress): so far radiation by P1 (radiation.py) and by
+discrete ordinates (ordinates.py), and the potential flow (flow.py)."""

@@ -67,3 +67,16 @@ def test_a_non_positive_absorption_coefficient_is_refused():
         P1(mesh, {}).solve(0.0, 1000.0)
     with pytest.raises(ValueError, match="emissivity"):
         P1(mesh, {"w": (mesh.facesLeft, 300.0, 1.5)})
+
+
+def test_p1_in_the_square_enclosure_runs_high_on_the_wall_average():
+    """The 1 m square of isothermal gas with cold black walls (exact: tests/unit/freeboard/
+    enclosure.py): P1's wall-averaged flux is high by 2 % (kappa = 0.1) to 8.5 % (kappa = 1); we
+    hold it within 10 % and above the exact value."""
+    from .enclosure import exact_mean_bottom_flux
+    mesh = fipy.Grid2D(nx=60, ny=60, dx=1 / 60, dy=1 / 60)
+    walls = {n: (getattr(mesh, "faces" + n), 0.0, 1.0) for n in ("Left", "Right", "Bottom", "Top")}
+    for kappa in (0.1, 1.0, 10.0):
+        _, q, _ = P1(mesh, walls).solve(kappa, 1000.0)
+        ratio = q["Bottom"].mean() / exact_mean_bottom_flux(kappa)
+        assert 1.0 < ratio < 1.10
