@@ -93,3 +93,23 @@ def test_bad_input_is_refused():
         DiscreteOrdinates(4, 4, 0.1, 0.1, {s: (300.0, 1.0) for s in ("left", "right", "bottom")})
     with pytest.raises(ValueError, match="emissivity 0.0"):
         DiscreteOrdinates(4, 4, 0.1, 0.1, dict(BLACK_COLD, top=(300.0, 0.0)))
+
+
+def test_the_gray_slab_by_ordinates_approaches_the_exact_flux_as_n_grows():
+    """An isothermal slab between cold black walls, as one row of cells a million times taller than
+    wide (the top and bottom walls then weigh 1e-6): the wall flux against sigma T^4 (1 - 2 E3(kL)).
+    Errors (printed in docs/validation.md): S4 up to 5.2 % (kL = 0.1), S6 3.1 %, S8 2.1 %; falling
+    with N in the thin gas, all under 1 % from kL = 1."""
+    from scipy.special import expn
+    T = 1000.0
+    bound = {4: 0.06, 6: 0.035, 8: 0.025}
+    thin = []
+    for order in (4, 6, 8):
+        for kL in (0.1, 0.5, 1.0, 2.0, 5.0):
+            do = DiscreteOrdinates(200, 1, 1 / 200, 1e6 / 200, BLACK_COLD, order=order)
+            _, q, _, _ = do.solve(kL, T)
+            error = abs(q["left"][0] / (SIGMA * T ** 4 * (1 - 2 * expn(3, kL))) - 1)
+            assert error < (bound[order] if kL < 1.0 else 0.01)
+            if kL == 0.1:
+                thin.append(error)
+    assert thin[0] > thin[1] > thin[2]
