@@ -1,0 +1,95 @@
+"""Species and energy of the freeboard gas on a FiPy mesh: carried by a steady mass-flux field,
+diffusing (one diffusivity for all species and for enthalpy: unit Lewis number), reacting by the
+chemistry split step, marched in pseudo-time to a steady state.
+
+    d(rho Y_k)/dt + div(m Y_k) = div(rho D grad Y_k) + W_k wdot_k
+    d(rho h)/dt   + div(m h)   = div(rho D grad h) - div q_rad
+with m [kg/(m2 s)] divergence-free (flow.py carrying the inflow mass fluxes), so the steady state
+satisfies continuity. Strang splitting: half a step of chemistry (chemistry/reactor.py, adiabatic
+at constant pressure: h kept), a step of transport (implicit; FiPy's exponential scheme; inlet
+faces held at the inflow's Y and h, outlet faces carrying m . n Y out of their cell), half a step
+of chemistry; T from h and Y by Newton on the NASA7 enthalpy. The steady state is reached when no
+Y changes by more than `tolerance` in a step.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..chemistry.thermo import GAS_CONSTANT, mixture_thermo
+from .arrays import array
+
+
+class ReactingGas:
+    """mesh, flow (PotentialFlow built on the inflow mass fluxes, so its `velocity` is m), inlet
+    face mask with the inflow's Y (K,) and T [K], outlet face mask, P [Pa], reactor (StiffReactor
+    of `mechanism`), D [m2/s]; the initial state is the inflow everywhere."""
+
+    def __init__(self, mesh, flow, inlet, outlet, Y_in, T_in, P, mechanism, reactor, D):
+        from fipy import CellVariable
+        self.mesh, self.flow, self.P, self.mech, self.reactor, self.D = mesh, flow, float(P), mechanism, reactor, D
+        self.inlet, self.outlet = array(inlet).astype(bool), array(outlet).astype(bool)
+        n = mesh.numberOfCells
+        self.Y = np.tile(np.asarray(Y_in, float), (n, 1))
+        self.T = np.full(n, float(T_in))
+        self.h_in = self._enthalpy(np.array([T_in]), self.Y[:1])[0]
+        self.h = np.full(n, self.h_in)
+        self.Y_in = np.asarray(Y_in, float)
+        self.var = CellVariable(mesh=mesh)
+        self.mass_flux = flow.velocity                      # a face vector [kg/(m2 s)]
+        normal_flux = (array(flow.velocity) * flow.normals).sum(axis=0)
+        self.outflow = np.zeros(mesh.numberOfFaces)
+        self.outflow[self.outlet] = normal_flux[self.outlet]
+
+    def _enthalpy(self, T, Y):
+        cp, h = np.empty(len(T)), np.empty(len(T))
+        mixture_thermo(self.mech.nasa, self.mech.W, T, Y, cp, h)
+        return h
+
+    def _temperature(self):
+        """T from h and Y (Newton; T of the last state as the start)."""
+        for _ in range(20):
+            cp, h = np.empty(len(self.T)), np.empty(len(self.T))
+            mixture_thermo(self.mech.nasa, self.mech.W, self.T, self.Y, cp, h)
+            dT = (self.h - h) / cp
+            self.T += dT
+            if np.abs(dT).max() < 1e-10 * self.T.max():
+                return
+        raise RuntimeError("freeboard gas: temperature from enthalpy did not converge")
+
+    def density(self):
+        return self.P / (GAS_CONSTANT * self.T * (self.Y / self.mech.W).sum(axis=1))
+
+    def _transport(self, values, inlet_value, dt):
+        from fipy import (CellVariable, DiffusionTerm, ExponentialConvectionTerm, FaceVariable,
+                          ImplicitSourceTerm, TransientTerm)
+        mesh = self.mesh
+        rho = CellVariable(mesh=mesh, value=self.density())
+        var = CellVariable(mesh=mesh, value=values)
+        var.constrain(inlet_value, where=self.inlet)
+        out = FaceVariable(mesh=mesh, value=self.outflow * array(mesh.faceNormals), rank=1)
+        eq = (TransientTerm(coeff=rho) + ExponentialConvectionTerm(coeff=self.mass_flux)
+              + ImplicitSourceTerm(coeff=out.divergence)
+              == DiffusionTerm(coeff=rho.harmonicFaceValue * self.D))
+        old = values.copy()
+        var.setValue(old)
+        eq.solve(var=var, dt=dt)
+        return np.asarray(var.value)
+
+    def step(self, dt):
+        """One Strang-split step of dt [s]; returns the largest change of any Y."""
+        before = self.Y.copy()
+        self.T, self.Y = self.reactor.advance(self.T, self.P, self.Y, 0.5 * dt)
+        K = self.Y.shape[1]
+        Y = np.column_stack([self._transport(self.Y[:, k], self.Y_in[k], dt) for k in range(K)])
+        self.h = self._transport(self.h, self.h_in, dt)
+        self.Y = Y
+        self._temperature()
+        self.T, self.Y = self.reactor.advance(self.T, self.P, self.Y, 0.5 * dt)
+        return np.abs(self.Y - before).max()
+
+    def steady(self, dt, tolerance=1e-9, max_steps=10_000):
+        """March to the steady state; returns the steps taken. RuntimeError if it is not reached."""
+        for k in range(1, max_steps + 1):
+            if self.step(dt) < tolerance:
+                return k
+        raise RuntimeError(f"freeboard gas: no steady state within {max_steps} steps of {dt} s")

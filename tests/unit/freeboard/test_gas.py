@@ -1,0 +1,73 @@
+"""The freeboard gas: species and enthalpy carried by the flow, diffusing and reacting by the split
+chemistry step. A channel against Cantera's plug flow (slow), and element and energy balances."""
+import numpy as np
+import pytest
+
+from coupled_grate.chemistry.gas import solution
+from coupled_grate.chemistry.rates import CompiledMechanism
+from coupled_grate.chemistry.reactor import StiffReactor
+from coupled_grate.freeboard.flow import PotentialFlow
+from coupled_grate.freeboard.gas import ReactingGas
+
+fipy = pytest.importorskip("fipy")
+ct = pytest.importorskip("cantera")
+P = 101325.0
+
+
+def channel_gas(nx, X, T_in, u_in=20.0, D=1e-6):
+    gas = solution("dissertation_global")
+    mech = CompiledMechanism(gas)
+    gas.TPX = T_in, P, X
+    Y_in, m_in = gas.Y.copy(), gas.density * u_in
+    mesh = fipy.Grid2D(nx=nx, ny=1, dx=1.0 / nx, dy=1.0 / nx)
+    flow = PotentialFlow(mesh, np.where(np.asarray(mesh.facesLeft, bool), m_in, 0.0), mesh.facesRight)
+    model = ReactingGas(mesh, flow, mesh.facesLeft, mesh.facesRight, Y_in, T_in, P, mech,
+                        StiffReactor(mech, rtol=1e-6, atol=1e-12), D=D)
+    return mesh, model, Y_in, m_in
+
+
+def test_the_steady_channel_passes_every_element_and_its_enthalpy_through():
+    """CO burning in flue gas from 1000 K: at the steady state each element's mass flux and the
+    enthalpy flux leaving equal what enters (1e-6: the steady-state tolerance), and T rises."""
+    mesh, model, Y_in, m_in = channel_gas(20, "CO:0.03, O2:0.06, H2O:0.12, CO2:0.1, N2:0.69", 1000.0)
+    model.steady(dt=(1.0 / 20) / 20.0, tolerance=1e-10)
+    gas = model.mech.gas
+    atoms = np.array([[gas.n_atoms(k, e) for e in range(gas.n_elements)] for k in range(gas.n_species)])
+    elements = lambda Y: (Y / model.mech.W) @ atoms * gas.atomic_weights
+    out = model.Y[-1]                          # the outlet carries its cell's state (upwind)
+    assert np.abs(elements(out) - elements(Y_in)).max() < 1e-6 * elements(Y_in).max()
+    assert model.h[-1] == pytest.approx(model.h_in, abs=1e-6 * abs(model.h_in) + 1e-3)
+    assert model.T[-1] > 1100.0
+
+
+@pytest.mark.slow
+def test_the_channel_converges_to_cantera_plug_flow_at_first_order():
+    """Cantera's IdealGasConstPressureReactor followed in time, x(t) = int m / rho dt (the plug flow
+    of the same mechanism, no diffusion): CO and T along the channel at 50 and 100 cells are off by
+    10.8 % and 5.5 % of the inflow CO (24.8 and 12.6 K): first order, the upwind limit of the
+    exponential scheme at this Peclet number (u dx / D = 2e4) and the split step."""
+    X, T_in = "CO:0.03, O2:0.06, H2O:0.12, CO2:0.1, N2:0.69", 1000.0
+    gas = solution("dissertation_global")
+    gas.TPX = T_in, P, X
+    k = gas.species_index("CO")
+    _, _, Y_in, m_in = channel_gas(4, X, T_in)
+    gas.TPY = T_in, P, Y_in
+    r = ct.IdealGasConstPressureReactor(gas, clone=True)
+    net = ct.ReactorNet([r])
+    net.rtol, net.atol = 1e-10, 1e-20
+    xs, co, Ts, x, t, u = [0.0], [Y_in[k]], [T_in], 0.0, 0.0, m_in / gas.density
+    while x < 1.0:
+        t_new = net.step()
+        u_new = m_in / r.phase.density
+        x += 0.5 * (u + u_new) * (t_new - t)
+        t, u = t_new, u_new
+        xs.append(x), co.append(r.phase.Y[k]), Ts.append(r.T)
+    errors = []
+    for nx in (50, 100):
+        mesh, model, _, _ = channel_gas(nx, X, T_in)
+        model.steady(dt=(1.0 / nx) / 20.0, tolerance=1e-8)
+        xc = np.asarray(mesh.cellCenters)[0]
+        errors.append((np.abs(model.Y[:, k] - np.interp(xc, xs, co)).max() / Y_in[k],
+                       np.abs(model.T - np.interp(xc, xs, Ts)).max()))
+    assert errors[1][0] < 0.06 and errors[1][1] < 15.0
+    assert errors[0][0] / errors[1][0] == pytest.approx(2.0, rel=0.15)
