@@ -25,7 +25,6 @@ class ReactingGas:
     of `mechanism`), D [m2/s]; the initial state is the inflow everywhere."""
 
     def __init__(self, mesh, flow, inlet, outlet, Y_in, T_in, P, mechanism, reactor, D):
-        from fipy import CellVariable
         self.mesh, self.flow, self.P, self.mech, self.reactor, self.D = mesh, flow, float(P), mechanism, reactor, D
         self.inlet, self.outlet = array(inlet).astype(bool), array(outlet).astype(bool)
         n = mesh.numberOfCells
@@ -34,7 +33,6 @@ class ReactingGas:
         self.h_in = self._enthalpy(np.array([T_in]), self.Y[:1])[0]
         self.h = np.full(n, self.h_in)
         self.Y_in = np.asarray(Y_in, float)
-        self.var = CellVariable(mesh=mesh)
         self.mass_flux = flow.velocity                      # a face vector [kg/(m2 s)]
         normal_flux = (array(flow.velocity) * flow.normals).sum(axis=0)
         self.outflow = np.zeros(mesh.numberOfFaces)
@@ -60,8 +58,8 @@ class ReactingGas:
         return self.P / (GAS_CONSTANT * self.T * (self.Y / self.mech.W).sum(axis=1))
 
     def _transport(self, values, inlet_value, dt):
-        from fipy import (CellVariable, DiffusionTerm, ExponentialConvectionTerm, FaceVariable,
-                          ImplicitSourceTerm, TransientTerm)
+        from fipy import (CellVariable, DiffusionTerm, ExponentialConvectionTerm, FaceVariable, ImplicitSourceTerm,
+                          TransientTerm)
         mesh = self.mesh
         rho = CellVariable(mesh=mesh, value=self.density())
         var = CellVariable(mesh=mesh, value=values)
@@ -70,8 +68,6 @@ class ReactingGas:
         eq = (TransientTerm(coeff=rho) + ExponentialConvectionTerm(coeff=self.mass_flux)
               + ImplicitSourceTerm(coeff=out.divergence)
               == DiffusionTerm(coeff=rho.harmonicFaceValue * self.D))
-        old = values.copy()
-        var.setValue(old)
         eq.solve(var=var, dt=dt)
         return np.asarray(var.value)
 
