@@ -35,8 +35,26 @@ class ReactingGas:
         self.Y_in = np.asarray(Y_in, float)
         self.mass_flux = flow.velocity                      # a face vector [kg/(m2 s)]
         normal_flux = (array(flow.velocity) * flow.normals).sum(axis=0)
-        self.outflow = np.zeros(mesh.numberOfFaces)
-        self.outflow[self.outlet] = normal_flux[self.outlet]
+        outflow = np.zeros(mesh.numberOfFaces)
+        outflow[self.outlet] = normal_flux[self.outlet]
+        self._build(outflow)
+
+    def _build(self, outflow):
+        """The transport equations, once: one variable per species and one for h, each with its
+        inlet value; density and diffusion coefficient are variables updated in place."""
+        from fipy import (CellVariable, DiffusionTerm, ExponentialConvectionTerm, FaceVariable, ImplicitSourceTerm,
+                          TransientTerm)
+        mesh = self.mesh
+        self.rho = CellVariable(mesh=mesh, value=self.density())
+        out = FaceVariable(mesh=mesh, value=outflow * array(mesh.faceNormals), rank=1)
+        sink = ImplicitSourceTerm(coeff=out.divergence)
+        self.vars, self.eqs = [], []
+        for inlet_value in (*self.Y_in, self.h_in):
+            var = CellVariable(mesh=mesh)
+            var.constrain(inlet_value, where=self.inlet)
+            self.vars.append(var)
+            self.eqs.append(TransientTerm(coeff=self.rho) + ExponentialConvectionTerm(coeff=self.mass_flux) + sink
+                            == DiffusionTerm(coeff=self.rho.harmonicFaceValue * self.D))
 
     def _enthalpy(self, T, Y):
         cp, h = np.empty(len(T)), np.empty(len(T))
@@ -57,28 +75,17 @@ class ReactingGas:
     def density(self):
         return self.P / (GAS_CONSTANT * self.T * (self.Y / self.mech.W).sum(axis=1))
 
-    def _transport(self, values, inlet_value, dt):
-        from fipy import (CellVariable, DiffusionTerm, ExponentialConvectionTerm, FaceVariable, ImplicitSourceTerm,
-                          TransientTerm)
-        mesh = self.mesh
-        rho = CellVariable(mesh=mesh, value=self.density())
-        var = CellVariable(mesh=mesh, value=values)
-        var.constrain(inlet_value, where=self.inlet)
-        out = FaceVariable(mesh=mesh, value=self.outflow * array(mesh.faceNormals), rank=1)
-        eq = (TransientTerm(coeff=rho) + ExponentialConvectionTerm(coeff=self.mass_flux)
-              + ImplicitSourceTerm(coeff=out.divergence)
-              == DiffusionTerm(coeff=rho.harmonicFaceValue * self.D))
-        eq.solve(var=var, dt=dt)
-        return np.asarray(var.value)
-
     def step(self, dt):
         """One Strang-split step of dt [s]; returns the largest change of any Y."""
         before = self.Y.copy()
         self.T, self.Y = self.reactor.advance(self.T, self.P, self.Y, 0.5 * dt)
+        self.rho.setValue(self.density())
+        for var, eq, values in zip(self.vars, self.eqs, (*self.Y.T, self.h)):
+            var.setValue(values)
+            eq.solve(var=var, dt=dt)
         K = self.Y.shape[1]
-        Y = np.column_stack([self._transport(self.Y[:, k], self.Y_in[k], dt) for k in range(K)])
-        self.h = self._transport(self.h, self.h_in, dt)
-        self.Y = Y
+        self.Y = np.column_stack([np.asarray(v.value) for v in self.vars[:K]])
+        self.h = np.asarray(self.vars[K].value).copy()
         self._temperature()
         self.T, self.Y = self.reactor.advance(self.T, self.P, self.Y, 0.5 * dt)
         return np.abs(self.Y - before).max()
