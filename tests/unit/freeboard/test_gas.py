@@ -71,3 +71,48 @@ def test_the_channel_converges_to_cantera_plug_flow_at_first_order():
                        np.abs(model.T - np.interp(xc, xs, Ts)).max()))
     assert errors[1][0] < 0.06 and errors[1][1] < 15.0
     assert errors[0][0] / errors[1][0] == pytest.approx(2.0, rel=0.15)
+
+
+def test_exit_o2_is_what_the_stoichiometry_leaves():
+    """CO burnt out along the channel: the exit O2 mole flux is the inflow's less half the CO's
+    (CO + 1/2 O2 -> CO2), to the CO left at the exit."""
+    mesh, model, Y_in, m_in = channel_gas(20, "CO:0.03, O2:0.06, H2O:0.12, CO2:0.1, N2:0.69", 1300.0)
+    model.steady(dt=(1.0 / 20) / 20.0, tolerance=1e-10)
+    W = model.mech.W
+    o2, co = model.mech.species.index("O2"), model.mech.species.index("CO")
+    expected = Y_in[o2] / W[o2] - 0.5 * (Y_in[co] - model.Y[-1, co]) / W[co]          # kmol per kg of gas
+    assert model.Y[-1, o2] / W[o2] == pytest.approx(expected, rel=1e-6)
+    assert model.Y[-1, co] < 1e-3 * Y_in[co]
+
+
+def test_a_radiating_channel_loses_to_its_walls_what_its_enthalpy_flux_loses():
+    """Inert hot gas (1500 K) through a 1 m x 0.2 m channel between cold black walls, gray kappa =
+    1/m, P1 radiation: at the steady state the enthalpy flux in minus the flux out equals the
+    radiation the walls receive, and the gas has cooled. Observed: closed to 6.5e-4 of the loss
+    (2e-4 of the gross enthalpy fluxes) with the boundary fluxes reconstructed here as upwind (m h_in
+    in, m h_P out); rebuilding every face flux upwind leaves cell residuals up to 1.2 W of 68 kW, so
+    FiPy's exponential-scheme fluxes are not exactly upwind and this accounting is not FiPy's own;
+    the closure with FiPy's face fluxes is still to be shown (issue 6's note). Held at 1e-3."""
+    from coupled_grate.freeboard.radiation import P1
+    gas = solution("dissertation_global")
+    mech = CompiledMechanism(gas)
+    gas.TPX = 1500.0, P, "H2O:0.15, CO2:0.12, N2:0.73"
+    Y_in, m_in = gas.Y.copy(), gas.density * 2.0
+    nx, ny = 40, 8
+    mesh = fipy.Grid2D(nx=nx, ny=ny, dx=1.0 / nx, dy=0.2 / ny)
+    left = np.asarray(mesh.facesLeft, bool)
+    flow = PotentialFlow(mesh, np.where(left, m_in, 0.0), mesh.facesRight)
+    walls = {"bottom": (mesh.facesBottom, 300.0, 1.0), "top": (mesh.facesTop, 300.0, 1.0)}
+    radiation = P1(mesh, walls)
+    model = ReactingGas(mesh, flow, mesh.facesLeft, mesh.facesRight, Y_in, 1500.0, P, mech,
+                        StiffReactor(mech), D=1e-5, radiation=radiation, kappa=1.0)
+    model.steady(dt=(1.0 / nx) / 2.0, tolerance=1e-9, max_steps=3000)
+    area = np.asarray(mesh._faceAreas)
+    right = np.asarray(mesh.facesRight, bool)
+    cells = np.asarray(mesh.faceCellIDs[0])[right]
+    flux = flow.face_flux()
+    enthalpy_lost = m_in * area[left].sum() * model.h_in - (flux[right] * model.h[cells]).sum()
+    to_walls = sum((model.wall_flux[w] * area[np.asarray(getattr(mesh, "faces" + w.capitalize()), bool)]).sum()
+                   for w in walls)
+    assert enthalpy_lost == pytest.approx(to_walls, rel=1e-3)
+    assert model.T[cells].mean() < 1450.0
