@@ -26,11 +26,9 @@ def mechanism_path(name: str) -> str:
 
 
 @lru_cache(maxsize=None)
-def solution(name: str, yaml: str | None = None):
-    """The Cantera Solution of a mechanism (cached: one per process); `yaml`: its text instead."""
+def solution(name: str):
+    """The Cantera Solution of a mechanism (cached: one per process)."""
     import cantera as ct
-    if yaml is not None:
-        return ct.Solution(yaml=yaml)
     return ct.Solution(mechanism_path(name))
 
 

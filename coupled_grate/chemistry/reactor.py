@@ -201,10 +201,10 @@ def _solve(a, piv, dinv, b):
 @njit(cache=True, error_model="numpy")
 def integrate_cell(y, P, dt, h, arrays, active, eps, rtol, atol, atol_T, method, max_steps):
     """Advance y (K + 1: Y, T) by dt [s] at pressure P; h: first step to try [s] (0: estimated from
-    the initial rates); active: the
-    components that react (species in some reaction, and T last): an inert species has a zero
-    row in f and J, so its stage increments vanish and the linear algebra leaves it out. Returns
-    (status, the step the error control asks for next, steps taken, steps rejected)."""
+    the initial rates); active: the components that react (species in some reaction, and T last):
+    an inert species has a zero row in f and J, so its stage increments vanish and the linear
+    algebra leaves it out. Returns (status, the step the error control asks for next, steps taken,
+    steps rejected)."""
     stages, gamma, order = int(method[0]), method[1], method[2]
     A, Cc, M, E, new_f = method[3:18], method[18:33], method[33:39], method[39:45], method[45:51]
     n = y.shape[0]
@@ -228,7 +228,7 @@ def integrate_cell(y, P, dt, h, arrays, active, eps, rtol, atol, atol_T, method,
         if steps + rejected >= max_steps:
             return TOO_MANY_STEPS, h_free, steps, rejected
         _system(y, P, arrays, active, eps, f0, Jm, True, w, C, wdot, dC, dTk)
-        if h_free <= 0.0:                     # no step known: Hairer & Wanner's 0.01 |y| / |f| in the error norm
+        if h_free <= 0.0:                     # no step known: Hairer & Wanner's 0.01 |y| / |f|
             d0 = d1 = 0.0
             for a in range(m):
                 i = active[a]

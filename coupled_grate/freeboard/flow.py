@@ -44,7 +44,6 @@ class PotentialFlow:
         self.velocity = phi.faceGrad                   # a FiPy face vector [m/s]
         self.area = array(mesh._faceAreas)
         self.normals = normals
-        self.inflow, self.outlet = inflow, outlet
 
     def face_flux(self):
         """u . n A on every face [m2/s per m of depth], n FiPy's face normal."""

@@ -28,8 +28,8 @@ class ReactingGas:
     cell); the initial state is the inflow everywhere."""
 
     def __init__(self, mesh, flow, inlet, outlet, Y_in, T_in, P, mechanism, reactor, D, radiation=None, kappa=0.0):
-        self.mesh, self.flow, self.P, self.mech, self.reactor, self.D = mesh, flow, float(P), mechanism, reactor, D
-        self.inlet, self.outlet = array(inlet).astype(bool), array(outlet).astype(bool)
+        self.mesh, self.P, self.mech, self.reactor, self.D = mesh, float(P), mechanism, reactor, D
+        self.inlet, outlet = array(inlet).astype(bool), array(outlet).astype(bool)
         n = mesh.numberOfCells
         self.Y = np.tile(np.asarray(Y_in, float), (n, 1))
         self.T = np.full(n, float(T_in))
@@ -38,9 +38,8 @@ class ReactingGas:
         self.Y_in = np.asarray(Y_in, float)
         self.radiation, self.kappa, self.wall_flux = radiation, kappa, {}
         self.mass_flux = flow.velocity                      # a face vector [kg/(m2 s)]
-        normal_flux = (array(flow.velocity) * flow.normals).sum(axis=0)
         outflow = np.zeros(mesh.numberOfFaces)
-        outflow[self.outlet] = normal_flux[self.outlet]
+        outflow[outlet] = (flow.face_flux() / flow.area)[outlet]        # m . n [kg/(m2 s)]
         self._build(outflow)
 
     def _build(self, outflow):
