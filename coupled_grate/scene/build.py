@@ -14,7 +14,7 @@ def build_bed(scene: Scene):
         return DemBed(dt=scene.time.dt, bed=scene.bed, fuel=scene.fuel)
     from ..bed.continuum.model import ContinuumBed
     return ContinuumBed(dt=scene.time.dt, grate=scene.grate, bed=scene.bed, pellets=scene.pellets,
-                        feed=scene.feed, overbed=scene.overbed)
+                        feed=scene.feed, overbed=scene.overbed, fuel=scene.fuel)
 
 
 def build_freeboard(scene: Scene, inputs=None):

@@ -255,6 +255,51 @@ def _build(cls, table: dict, prefix: str = "", folder=None):
 
 
 # ---------------------------------------------------------------------------------------------
+# one scene, either bed model
+
+BED_MODELS = ("continuum", "dem")
+CONTINUUM_TOP = ("grate", "pellets", "feed", "overbed", "time")   # its tables at the top level
+
+
+def _merged(into: dict, extra: dict, key: str) -> None:
+    """Merge the tables of `extra` into `into` (recursively); a key given in both is an error."""
+    for name, value in extra.items():
+        if isinstance(value, dict) and isinstance(into.get(name), dict):
+            _merged(into[name], value, _join(key, name))
+        elif name in into:
+            raise _Invalid(_join(key, name), "given both in the shared tables and in the bed model's own: give it once")
+        else:
+            into[name] = value
+
+
+def choose_bed_model(data: dict) -> dict:
+    """A scene that describes both bed models: [bed.dem] and [bed.continuum] hold what is each
+    model's own (the continuum's [grate], [pellets], [feed], [overbed] and its [time] keys inside
+    [bed.continuum]);
+    bed.model picks one, whose tables join the shared ones ([bed.conversion], [fuel], ...); the
+    other is dropped. Scenes without them pass unchanged."""
+    bed = data.get("bed")
+    if not isinstance(bed, dict) or not any(isinstance(bed.get(m), dict) for m in BED_MODELS):
+        return data
+    model = bed.get("model")
+    if model not in BED_MODELS:
+        raise _Invalid("bed.model", f"= {model!r}: a scene with [bed.dem] / [bed.continuum] picks one by "
+                                    f"bed.model; allowed: {', '.join(map(repr, BED_MODELS))}")
+    if not isinstance(bed.get(model), dict):
+        raise _Invalid(f"bed.{model}", f"missing: bed.model = {model!r} needs the table [bed.{model}]")
+    data = {k: (dict(v) if k == "bed" else v) for k, v in data.items()}
+    own = dict(data["bed"].pop(model))
+    for m in BED_MODELS:
+        data["bed"].pop(m, None)
+    if model == "continuum":
+        for name in CONTINUUM_TOP:
+            if name in own:
+                _merged(data, {name: own.pop(name)}, "")
+    _merged(data["bed"], own, "bed")
+    return data
+
+
+# ---------------------------------------------------------------------------------------------
 # public entry points
 
 def load_scene_text(text: str, path_label, folder=None) -> LoadedScene:
@@ -265,7 +310,7 @@ def load_scene_text(text: str, path_label, folder=None) -> LoadedScene:
     except tomllib.TOMLDecodeError as e:
         raise SceneError(path_label, "", f"invalid TOML: {e}") from None
     try:
-        scene = _build(Scene, data, "", folder)
+        scene = _build(Scene, choose_bed_model(data), "", folder)
         for key, message in scene.check():
             raise _Invalid(key, f"inconsistent values: {message}")
     except _Invalid as e:

@@ -363,6 +363,7 @@ class ContinuumBedSection:
     earth_pressure: float = param(0.5, unit="-", lo=0.0, hi=10.0,
                                   doc="K of the lithostatic pressure gradient kept from Eq. 4 (Jaky's 1 - sin 30 deg; 0: Eq. 5 as printed)")
     initial: InitialBedSection = section(InitialBedSection)
+    conversion: BedConversionSection | None = param(None, doc="[bed.conversion] (with a [fuel]): the elements' particles convert")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -627,6 +628,26 @@ class Scene:
                               f"8 steps per revolution: allowed dt <= {1.0 / (8.0 * v.frequency):.4g}")
         for sub in (g.vibration, self.pellets, self.overbed):
             yield from sub.check()
+        if b.conversion is not None:
+            yield from self._check_continuum_conversion()
+
+    def _check_continuum_conversion(self):
+        c, b = self.bed.conversion, self.bed
+        if self.fuel is None:
+            yield "fuel", "missing required table [fuel] (bed.conversion: the particles' fuel)"
+            return
+        yield from self.fuel.check()
+        yield from c.check(self.grate.length)
+        if c.dt < self.time.dt:
+            yield "bed.conversion.dt", f"= {c.dt} is shorter than time.dt = {self.time.dt}: allowed a whole number of steps"
+        if c.model == "shells":
+            yield "bed.conversion.model", ("= 'shells': the continuum bed's elements are mixtures of packets, their "
+                                           "particle lumped (bed/continuum/burning.py); allowed: 'auto', 'lumped'")
+        dem_only = {"mass_floor": 0.1, "columns": 1, "gas_cell": 0.02, "depth": 0.0}   # (mechanics: it moves)
+        for key, default in dem_only.items():
+            if getattr(c, key) != default:
+                yield f"bed.conversion.{key}", ("applies to the DEM only: the continuum bed's gas cells are its "
+                                                "elements, its slice the grate's width, its mechanics its own; remove it")
 
 
 def dem_time_step_check(scene):

@@ -23,9 +23,10 @@ class ContinuumBed:
 
     name = "continuum"
 
-    def __init__(self, *, dt, grate, bed, pellets, feed, overbed):
+    def __init__(self, *, dt, grate, bed, pellets, feed, overbed, fuel=None):
         """dt [s]; the scene's typed sections: grate (GrateSection), bed (ContinuumBedSection),
-        pellets (PelletSection), feed (FeedSection), overbed (OverbedSection)."""
+        pellets (PelletSection), feed (FeedSection), overbed (OverbedSection); fuel (FuelSection)
+        of a bed with [bed.conversion] (burning.py)."""
         self.dt = float(dt)
         self.nx, self.ny, self.height = bed.nx, bed.ny, bed.height
         self.length, self.width, self.theta = grate.length, grate.width, grate.inclination
@@ -47,6 +48,14 @@ class ContinuumBed:
         self.counters = np.zeros(stepper.N_COUNTERS)
         self.next_release = np.zeros(1, np.int64)
         self.initial_mass = float(self.col_mass.sum())
+        self.burning = None
+        self.convert_every = 0                               # steps per conversion step
+        self.fed_counted = 0.0                               # fed mass [kg] the conversion has counted
+        if bed.conversion is not None:
+            from .burning import ContinuumConversion
+            self.burning = ContinuumConversion(self, bed.conversion, fuel)
+            self.convert_every = max(1, int(round(bed.conversion.dt / self.dt)))
+        self._no_contents = np.zeros((self.ny, self.nx, 0)), np.zeros(0), np.zeros(0)
 
     # ---------------------------------------------------------------- set-up
     def _initial_columns(self, shape, length=0.0, thickness=0.0, surface_angle=0.0):
@@ -92,21 +101,30 @@ class ContinuumBed:
         """Advance to the step nearest t_target [s] (the clock is an integer step count)."""
         n = int(round(t_target / self.dt)) - self.step
         p, o = self.pellets, self.overbed
+        b = self.burning
+        contents = (b.Q, b.q_fresh, b.q_out) if b is not None else self._no_contents
         while n > 0:
+            chunk = n if b is None else min(n, (self.step // self.convert_every + 1) * self.convert_every - self.step)
             status, done, i, j = stepper.advance(
-                n, self.step, self.dt, self.col_mass, self.u, self.v, self.u_int, self.v_int,
+                chunk, self.step, self.dt, self.col_mass, self.u, self.v, self.u_int, self.v_int,
                 *self._particle_arrays(), self.counters, self.next_release, self.theta, self.length,
                 self.width, self.dy, p.bulk_density, self.mu, self.k_earth, *self.vibration.args(),
                 self.vibration.exit_ratio,
                 p.diameter, self.m_particle, p.surface_friction, p.restitution,
                 o.gas_density, o.drag_coefficient, o.gas_velocity[0], o.gas_velocity[1],
-                *self._feed_args(), G)
+                *self._feed_args(), G, *contents)
             self.step += done
             n -= done
             if status == stepper.NEED_CAPACITY:
                 self._particles(2 * len(self.pstate))
             elif status != stepper.OK:
                 raise NumericalFailure(self._failure(status, i, j))
+            if b is not None:
+                b.count_fed((self.counters[stepper.FED] - self.fed_counted) / self.m_particle)
+                self.fed_counted = float(self.counters[stepper.FED])
+                if self.step % self.convert_every == 0:
+                    self.col_mass[:] = b.step(self.convert_every * self.dt)
+                    contents = (b.Q, b.q_fresh, b.q_out)
 
     def _failure(self, status, i, j):
         t = f"t = {self.time:.6g} s"
@@ -121,11 +139,38 @@ class ContinuumBed:
             return f"non-finite solids velocity in {where}"
         return f"solids velocity above {stepper.U_DIVERGED} m/s (diverging) in {where}"
 
+    # ---------------------------------------------------------------- the exchange with the freeboard
+    def sources(self):
+        """The gas leaving the bed's top per column (coupling.exchange.BedToGas); a bed without
+        conversion releases none."""
+        if self.burning is None:
+            raise ValueError("sources(): this continuum bed has no [bed.conversion]: it releases no gas")
+        return self.burning.bed_to_gas()
+
+    def apply(self, flux) -> None:
+        """Take the furnace's radiation onto the bed (coupling.exchange.GasToBed) from now on."""
+        if self.burning is None:
+            raise ValueError("apply(): this continuum bed has no [bed.conversion]: it takes no heat")
+        self.burning.apply(flux)
+
     # ---------------------------------------------------------------- diagnostics
+    def airborne(self) -> int:
+        """Overbed particles in flight or sliding."""
+        return int(np.count_nonzero(self.pstate != FREE))
+
     def balance(self) -> dict:
-        """Mass balance [kg]: fed = initial + ... ; `residual` = initial + fed - bed - out - airborne."""
+        """Mass balance [kg]: `residual` = initial + fed - bed - out - airborne (the packing's
+        masses; a burning bed's: the true solid's, what left as gas counted out)."""
         c = self.counters
-        airborne = float(np.count_nonzero(self.pstate != FREE)) * self.m_particle
+        if self.burning is not None:
+            b = self.burning.balance()
+            solid_in = self.burning.initial[0] + b["fed"]
+            airborne = self.airborne() * self.burning.m_fresh
+            bed = b["solid"] - airborne
+            out = b["solid_out"] + b["gas_out"] - b["air_in"]
+            return dict(initial=self.burning.initial[0], fed=b["fed"], bed=bed, out=out, out_bed=b["solid_out"],
+                        out_particles=0.0, airborne=airborne, residual=solid_in - bed - airborne - out)
+        airborne = float(self.airborne()) * self.m_particle
         bed = float(self.col_mass.sum())
         return dict(initial=self.initial_mass, fed=c[0], bed=bed, out=c[1] + c[2], out_bed=c[1],
                     out_particles=c[2], airborne=airborne,
@@ -151,7 +196,13 @@ class ContinuumBed:
                 "out_particles_mass": b["out_particles"], "airborne_mass": b["airborne"],
                 "vibration_acceleration": self.vibration.at(self.time),
                 "substeps": self.counters[stepper.SUBSTEPS],
-                "unsettled_solves": self.counters[stepper.UNSETTLED]}
+                "unsettled_solves": self.counters[stepper.UNSETTLED],
+                **(self._burning_outputs() if self.burning is not None else {})}
+
+    def _burning_outputs(self):
+        out = self.burning.outputs()
+        out.update(self.burning.along(np.linspace(0.0, self.length, self.nx + 1)))
+        return out
 
     def grid(self) -> dict:
         """Static description of the discretisation (`/grid` of the run file)."""
@@ -172,6 +223,9 @@ class ContinuumBed:
         s = {k: getattr(self, k).copy() for k in names}
         s["step"] = np.int64(self.step)
         s["initial_mass"] = np.float64(self.initial_mass)
+        if self.burning is not None:
+            s["fed_counted"] = np.float64(self.fed_counted)
+            s.update({f"burning/{k}": v for k, v in self.burning.state().items()})
         return s
 
     def restore(self, s: dict) -> None:
@@ -179,10 +233,16 @@ class ContinuumBed:
         if s["u"].shape != shape:
             raise ValueError(f"checkpoint grid of {s['u'].shape[0]} x {s['u'].shape[1] - 1} elements "
                              f"does not match the scene's {self.ny} x {self.nx}")
+        if (self.burning is not None) != any(k.startswith("burning/") for k in s):
+            raise ValueError("the checkpoint is of a bed that " + ("does not convert" if self.burning is not None
+                                                                   else "converts") + ", the scene's "
+                             + ("converts" if self.burning is not None else "does not"))
         for k, v in s.items():
             if k == "step":
                 self.step = int(v)
-            elif k == "initial_mass":
-                self.initial_mass = float(v)
-            else:
+            elif k in ("initial_mass", "fed_counted"):
+                setattr(self, k, float(v))
+            elif not k.startswith("burning/"):
                 setattr(self, k, np.array(v))
+        if self.burning is not None:
+            self.burning.restore({k.split("/", 1)[1]: v for k, v in s.items() if k.startswith("burning/")})

@@ -19,6 +19,7 @@ from .elements import (MAX_ACTIVE_SET_ITERATIONS, apply_fluxes, face_drive, face
                        fill_fractions, horizontal_fluxes, layer_accelerations, release_empty_faces,
                        update_velocity)
 from .overbed import FLYING, FREE, SLIDING, drag_rate, flight, slide, surface, to_grate, to_world
+from .state import deposit, transport
 
 OK, NEED_CAPACITY, GRID_FULL, NONFINITE, DIVERGED, NEGATIVE_MASS = 0, 1, 2, 3, 4, 5
 WAVE_CFL = 0.9
@@ -148,8 +149,13 @@ def _slide(q, px, py, pv, ps, hcol, dx, length, theta, mu_d, g, h):
 
 @njit(cache=True)
 def _particles(px, py, pu, pv, ps, pstate, col_mass, hcol, counters, dx, dy, length, theta,
-               diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h):
+               diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h,
+               Q, q_fresh, q_out, m_full, work):
+    """Fly, slide and deposit the overbed particles for h [s]. A burning bed's elements carry their
+    contents Q (ny, nx, nq): a landing particle brings the fresh fuel's q_fresh into the surface
+    element of its column (restacked: state.py), one leaving the domain takes it to q_out."""
     ct, st = math.cos(theta), math.sin(theta)
+    nq = q_fresh.shape[0]
     for q in range(pstate.shape[0]):
         left = h
         if pstate[q] == FLYING:
@@ -157,20 +163,26 @@ def _particles(px, py, pu, pv, ps, pstate, col_mass, hcol, counters, dx, dy, len
                                    diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h)
             if pstate[q] == FREE:
                 counters[OUT_PARTICLES] += m_p
+                for c in range(nq):
+                    q_out[c] += q_fresh[c]
         if pstate[q] == SLIDING:
             where = _slide(q, px, py, pv, ps, hcol, dx, length, theta, mu_d, g, left)
             if where == -1:
                 pstate[q] = FREE
                 counters[OUT_PARTICLES] += m_p
+                for c in range(nq):
+                    q_out[c] += q_fresh[c]
             elif where >= 0:
                 pstate[q] = FREE
+                if nq > 0:
+                    deposit(Q, where, col_mass[where], m_full, q_fresh, work)
                 col_mass[where] += m_p
 
 
 @njit(cache=True)
 def _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, acc, astar, locked,
          held, lower, diag, upper, rhs, work, prev, counters, g_sin, mu, k_earth, m_full, m_line, dx,
-         area_rho, h):
+         area_rho, h, Q, q_out, dQ, qwork):
     """One sub-step of the element momentum balance and continuity; returns (mass out [kg], whether
     anything moved).
 
@@ -202,6 +214,8 @@ def _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, ac
         update_velocity(u[i], acc, m, h)
     release_empty_faces(u, fill_old)
     horizontal_fluxes(u, fill_old, m_line, h, flux)
+    if Q.shape[2] > 0:
+        transport(flux, Q, q_out, m_full, dQ, qwork)
     return apply_fluxes(flux, col_mass, fill_old, fill_new, m_full, v, area_rho * h), True
 
 
@@ -255,8 +269,12 @@ def advance(n_steps, step0, dt, col_mass, u, v, u_int, v_int, px, py, pu, pv, ps
             counters, next_release, theta, length, width, dy, rho_b, mu, k_earth,
             vib_law, vib_r, vib_f, vib_period, vib_on, vib_start, vib_cycles, vib_exit_ratio,
             diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas,
-            feed_interval, feed_start, feed_stop, feed_x, feed_y, feed_u, feed_v, g):
+            feed_interval, feed_start, feed_stop, feed_x, feed_y, feed_u, feed_v, g, Q, q_fresh, q_out):
     """Advance the bed n_steps steps of dt from step index step0 (t = step0 dt).
+
+    A burning bed's element contents Q (ny, nx, nq) move with its solids (state.py), the fed
+    particles bringing q_fresh (nq,) each, what leaves the grate summed in q_out (nq,); nq = 0:
+    a bed that does not convert.
 
     u, u_int: (ny, nx + 1) on the faces; v, v_int: (ny, nx) at the element centres.
     Returns (status, steps done, i, j): status OK, or NEED_CAPACITY (particle arrays full, nothing
@@ -282,6 +300,8 @@ def advance(n_steps, step0, dt, col_mass, u, v, u_int, v_int, px, py, pu, pv, ps
                                                           scratch[8])
     locked = np.zeros(nx + 1, np.bool_)
     held = np.zeros(nx + 1, np.bool_)
+    dQ = np.zeros(Q.shape)
+    qwork = np.zeros((ny, Q.shape[2]))
     for n in range(n_steps):
         t = (step0 + n) * dt
         due = _release(t, t + dt, next_release, feed_interval, feed_start, feed_stop, pstate)
@@ -304,14 +324,15 @@ def advance(n_steps, step0, dt, col_mass, u, v, u_int, v_int, px, py, pu, pv, ps
             for j in range(nx):
                 hcol[j] = col_mass[j] / (rho_b * dx * width)
             _particles(px, py, pu, pv, ps, pstate, col_mass, hcol, counters, dx, dy, length, theta,
-                       diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h)
+                       diameter, m_p, mu_d, restitution, rho_gas, c_drag, u_gas, v_gas, g, h,
+                       Q, q_fresh, q_out, m_full, qwork)
             for j in range(nx):
                 hcol[j] = col_mass[j] / (rho_b * dx * width)
                 if col_mass[j] > ny * m_full * (1.0 + 1e-12):
                     return GRID_FULL, n, ny - 1, j
             out, moved = _bed(col_mass, u, v, fill_old, fill_new, flux, hcol, drive, fric, g_n, m, acc,
                               astar, locked, held, lower, diag, upper, rhs, work, prev, counters,
-                              g_sin, mu, k_earth, m_full, m_line, dx, rho_b * dx * width, h)
+                              g_sin, mu, k_earth, m_full, m_line, dx, rho_b * dx * width, h, Q, q_out, dQ, qwork)
             counters[OUT_BED] += out
             if moved:
                 status, i, j = _check_and_integrate(u, v, u_int, v_int, col_mass, m_full, h)

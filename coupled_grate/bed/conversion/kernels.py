@@ -474,13 +474,15 @@ def advance_block(first, last, dt, mw, mf, mc, ma, V, T, env, par, nasa6, out):
             out[i, OUT_T_SURF] = env[i, ENV_TFIX]
             _check(i, S, mw, mf, mc, V, T, out)
             continue
+        Tb = par[T_BOIL]
         T_surf = T[i, S - 1]
+        if S > 1 and mw[i, S - 1] > 0.0 and T_surf > Tb:        # a wet outer shell past boiling (an enthalpy
+            T_surf = Tb                                          # taken in after its step) is held at T_b below
         eps = par[EPS] if env[i, ENV_TRAD] > 0.0 else 0.0
         hA, esA = h * area, eps * SIGMA * area * env[i, ENV_FRAD]
         Tr2, Ts2 = env[i, ENV_TRAD] * env[i, ENV_TRAD], T_surf * T_surf
         a0 = hA * (env[i, ENV_TG] - T_surf) + esA * (Tr2 * Tr2 - Ts2 * Ts2) + env[i, ENV_QEXT]
         b = hA + 4.0 * esA * Ts2 * T_surf
-        Tb = par[T_BOIL]
         if S == 1:
             boiling = mw[i, 0] > 0.0 and T[i, 0] >= Tb * (1.0 - 1e-12)
             a_b = a0 - b * (Tb - T_surf)                         # the exchange at T_b

@@ -1,6 +1,8 @@
 """A packed bed of converting particles: the conversion step of all of them (model.py) with the heat
-between them, their walls and the furnace above (bedheat.py) and the gas rising through them
-(bedgas.py), for a bed whose particles' positions and contacts come from the DEM.
+between them, their walls and the furnace above and the gas rising through them (bedgas.py), for
+either bed model: the caller says where each particle is (its gas cell), what of the furnace it
+sees and what it exchanges with its neighbours and walls (the DEM: its particles and contacts,
+bedheat.py; the continuum bed: its elements as packets of particles, continuum/burning.py).
 
 One step of dt [s] (`step`), operator-split:
 1. exposure to the furnace (Eq. 3-6), the gas's pre-march (its cells' temperature, O2 and vapour
@@ -36,7 +38,7 @@ import numpy as np
 
 from . import kernels as K
 from .bedgas import GasColumns, collect_cells, prepare_cells
-from .bedheat import SIGMA, bed_exchange, sky_view
+from .bedheat import SIGMA
 from .transfer import film_groups
 
 
@@ -44,20 +46,36 @@ ELEMENTS = ("C", "H", "O", "N")
 
 
 def profile(segments, x):
-    """The value at x [m] of a profile given as (x_end, value) pairs along the grate (the last
-    value beyond the last end)."""
-    for x_end, v in segments:
-        if x <= x_end:
-            return v
-    return segments[-1][1]
+    """The values at x (array) [m] of a profile given as (x_end, value) pairs along the grate (the
+    last value beyond the last end)."""
+    ends = np.array([e for e, _ in segments])
+    values = np.array([v for _, v in segments])
+    return values[np.minimum(np.searchsorted(ends, np.asarray(x, float), side="left"), len(values) - 1)]
+
+
+FRONT_SHARE = 0.01                  # a bin whose solid holds 1 % moisture (organic, char) is not dried (...)
+
+
+def along_fronts(along, edges):
+    """The fronts along x [m] from the bed's masses per bin along the grate (along_moisture,
+    _organic, _char, _ash [kg] over the bins of `edges`): x_dried, x_pyrolysed, x_burnt, the
+    downstream edge of the last bin whose solid still holds FRONT_SHARE of moisture, organic fuel
+    or char (-1: none anywhere)."""
+    held = sum(along[f"along_{n}"] for n in ("moisture", "organic", "char", "ash"))
+    out = {}
+    for name, part in (("dried", "moisture"), ("pyrolysed", "organic"), ("burnt", "char")):
+        still = np.flatnonzero(along[f"along_{part}"] >= FRONT_SHARE * np.maximum(held, 1e-300))
+        out[f"x_{name}"] = float(edges[still[-1] + 1]) if still.size else -1.0
+    return out
 
 
 class PackedBed:
     """model: ConversionModel of the bed's particles; x0, x1 [m]: the bed's extent along x; y_floor
     [m]: the grate's height; height [m]: the domain's; section: [bed.conversion]; depth [m]: the
-    slice's thickness; mechanism species and Transport for the gas."""
+    slice's thickness; mechanism species and Transport for the gas; columns, cell [m], layers: the gas
+    columns, the cells' height and their number (None: the section's, and as many as fill the height)."""
 
-    def __init__(self, model, section, x0, x1, y_floor, height, depth):
+    def __init__(self, model, section, x0, x1, y_floor, height, depth, columns=None, cell=None, layers=None):
         from ...chemistry.properties import Transport
         from ...chemistry.thermo import nasa_table
         from ...freeboard.inputs import composition
@@ -72,8 +90,9 @@ class PackedBed:
             X = composition(z.mole_fractions, self.species, f"bed.conversion.air[{i}].mole_fractions")
             sol.TPX = z.T, section.pressure, X
             air.append((z.x_end, z.mass_flux, z.T, sol.Y.copy()))
-        nz = max(1, int(math.ceil((height - y_floor) / section.gas_cell)))
-        self.gas = GasColumns(x0, x1, section.columns, y_floor, section.gas_cell, nz, depth, self.species, self.W,
+        dz = cell or section.gas_cell
+        nz = layers or max(1, int(math.ceil((height - y_floor) / dz)))
+        self.gas = GasColumns(x0, x1, columns or section.columns, y_floor, dz, nz, depth, self.species, self.W,
                               self.nasa, air, section.pressure)
         self.flux = [(f.x_end, f.q) for f in section.flux]
         self.k_wall = 1.0
@@ -107,19 +126,18 @@ class PackedBed:
                 "Y": g.Y_cell.copy()}
 
     # ---------------------------------------------------------------- one step
-    def step(self, dt, x, y, r, pairs, walls):
-        """Advance the bed dt [s]; x, y, r (n,) [m]: the particles' centres and radii; pairs (i, j,
-        gap [m]) of neighbouring particles, walls (i, gap [m]) of particles near a wall (gap < 0:
-        overlapping)."""
+    def step(self, dt, col, cell, power, sky, exchange, weight=None):
+        """Advance the bed dt [s]. Per particle (n,): its gas column and cell (`col`, `cell`), the
+        furnace's power it intercepts [W] and the share of its surface that sees the furnace (`sky`);
+        `exchange(T_out, k_out, C_out)` -> (q, q_wall) [W]: what each receives from its neighbours
+        and from the walls over the step (its outer shell's temperature [K], conductivity
+        [W/(m K)] and capacity [J/K] given). `weight` (n,): the particles each one stands for (a
+        continuum element's packet; None: 1), in what the gas exchanges with them."""
         m, g, p = self.model, self.gas, self.props
         k_out, C_out = np.zeros(m.n), np.zeros(m.n)
         K.outer_shell(m.mw, m.mf, m.mc, m.ma, m.T, m.par, k_out, C_out)
-        seen = np.zeros(m.n)
-        if m.n:                                              # (an empty bed: the air passes through)
-            sky_view(x, y, r, g.x0, g.x1, 0.05 * float(np.median(r)), seen)
-        sky = 0.25 * seen / r                              # the share of the surface seeing the furnace
-        exposed = np.flatnonzero(seen > 0.0)
-        col, cell = g.locate(x, y)
+        w = np.ones(m.n) if weight is None else weight
+        exposed = np.flatnonzero(sky > 0.0)
         e = m.env
         e[:, K.ENV_RHO], e[:, K.ENV_MU], e[:, K.ENV_K] = p["rho"][col, cell], p["mu"][col, cell], p["k"][col, cell]
         e[:, K.ENV_PR3], e[:, K.ENV_SC3_O2], e[:, K.ENV_SC3_H2O], e[:, K.ENV_SC3_CO2] = (gr[col, cell] for gr in p["groups"])
@@ -128,25 +146,25 @@ class PackedBed:
         e[:, K.ENV_U] = g.G_cell[col, cell] / (p["rho"][col, cell] * width * self.depth)
         e[:, K.ENV_H], e[:, K.ENV_TFIX] = 0.0, 0.0
         e[:, K.ENV_TRAD], e[:, K.ENV_FRAD] = 0.0, 1.0
-        for i in exposed:                                    # the furnace: its power as a radiation temperature
-            power = profile(self.flux, x[i]) * seen[i] * self.depth
-            e[i, K.ENV_FRAD] = sky[i]
-            e[i, K.ENV_TRAD] = (power / (SIGMA * sky[i] * 4.0 * math.pi * r[i] ** 2)) ** 0.25 if power > 0.0 else 1e-3
+        r = 0.5 * m.diameter()
+        e[exposed, K.ENV_FRAD] = sky[exposed]                # the furnace: its power as a radiation temperature
+        e[exposed, K.ENV_TRAD] = np.where(power[exposed] > 0.0, (np.maximum(power[exposed], 0.0) / (
+            SIGMA * sky[exposed] * 4.0 * math.pi * r[exposed] ** 2)) ** 0.25, 1e-3)   # (a cold furnace: 1e-3 K)
         hA = np.zeros(m.n)
         K.film_heat(m.V, e, hA)
         Gc = np.zeros((m.n, 2))
         K.o2_conductances(m.mc, m.V, m.T, e, m.par, Gc)
         T_surf = np.where(m.out[:, K.OUT_T_SURF] > 0.0, m.out[:, K.OUT_T_SURF], m.T[:, -1])
+        wet = m.mw[:, -1] > 0.0                              # a wet surface past boiling is held at T_b (kernels.py)
+        T_surf[wet] = np.minimum(T_surf[wet], m.par[K.T_BOIL])
         Gw = np.zeros((m.n, 2))
         K.h2o_conductances(m.mw, m.V, m.T, e, m.par, dt, Gw)
         C_H2O = np.zeros_like(g.C_O2)
-        prepare_cells(col, cell, g.ncol, g.nz, g.G_in, g.Y_in, g.T_in, g.P, self.W, self.nasa, g.idx, hA, T_surf,
-                      np.ascontiguousarray(m.T[:, -1]), np.ascontiguousarray(Gc[:, 0]), np.ascontiguousarray(Gw[:, 0]),
-                      np.ascontiguousarray(Gw[:, 1]), g.T_cell, g.C_O2, C_H2O)
+        prepare_cells(col, cell, g.ncol, g.nz, g.G_in, g.Y_in, g.T_in, g.P, self.W, self.nasa, g.idx, w * hA, T_surf,
+                      np.ascontiguousarray(m.T[:, -1]), np.ascontiguousarray(w * Gc[:, 0]),
+                      np.ascontiguousarray(w * Gw[:, 0]), np.ascontiguousarray(Gw[:, 1]), g.T_cell, g.C_O2, C_H2O)
         e[:, K.ENV_TG] = g.T_cell[col, cell]
-        q, q_wall = np.zeros(m.n), np.zeros(m.n)
-        bed_exchange(pairs[0], pairs[1], pairs[2], walls[0], walls[1], r, np.ascontiguousarray(m.T[:, -1]), k_out,
-                     np.full(m.n, m.par[K.EPS]), sky, self.k_wall, self.T_wall, C_out, dt, q, q_wall)
+        q, q_wall = exchange(np.ascontiguousarray(m.T[:, -1]), k_out, C_out)
         e[:, K.ENV_QEXT] = q + q_wall
         e[:, K.ENV_CO2_O2] = g.C_O2[col, cell]
         e[:, K.ENV_C_H2O] = C_H2O[col, cell]
@@ -158,13 +176,14 @@ class PackedBed:
         boiling = (m.mw[:, -1] > 0.0) & (m.T[:, -1] >= m.par[K.T_BOIL] * (1.0 - 1e-12))
         beta = np.where(boiling, 0.0, C_out * -np.expm1(-hA * dt / C_out))   # dq/dT_gas of the step [J/K]
         out = m.advance(dt)
-        self.totals["furnace"] += float(out[exposed, K.OUT_Q_RAD].sum())
-        self.totals["walls"] += float(q_wall.sum() * dt)
+        self.totals["furnace"] += float(w[exposed] @ out[exposed, K.OUT_Q_RAD])
+        self.totals["walls"] += float(w @ q_wall * dt)
         status = np.zeros(3, np.int64)
         T_pre = g.T_cell.copy()
         collect_cells(col, cell, g.ncol, g.nz, dt, g.G_in, g.Y_in, g.T_in, g.P, self.W, self.nasa, g.idx,
-                      np.ascontiguousarray(out[:, K.OUT_KMOL:K.OUT_KMOL + 6]), np.ascontiguousarray(out[:, K.OUT_H_GAS]),
-                      np.ascontiguousarray(out[:, K.OUT_Q_CONV]), beta, g.G_cell, g.Y_cell, g.T_cell, status)
+                      np.ascontiguousarray(w[:, None] * out[:, K.OUT_KMOL:K.OUT_KMOL + 6]),
+                      np.ascontiguousarray(w * out[:, K.OUT_H_GAS]), np.ascontiguousarray(w * out[:, K.OUT_Q_CONV]),
+                      w * beta, g.G_cell, g.Y_cell, g.T_cell, status)
         if status[0]:
             from ...core.diagnostics import NumericalFailure
             c, z = int(status[1]), int(status[2])
@@ -190,28 +209,16 @@ class PackedBed:
             self.totals[f"gas_{el}"] += float(top @ (g.Y_cell[:, -1] @ self.atoms[:, j]) * dt)
         self.props = self._cell_properties()
 
-    def bed_to_gas(self, x, y, r, T_surface):
+    def bed_to_gas(self, T_surface, height):
         """The gas leaving the bed's top per column, as coupling.exchange.BedToGas: the top cells'
-        mass flux [kg/(m2 s)], Y and T; each column's surface temperature [K] (its exposed
-        particles' surfaces, weighted by the width each intercepts; the gas's where none is
-        exposed) and the bed's height there above the grate [m] (its highest particle top).
-        x, y, r, T_surface (n,): the particles' now."""
+        mass flux [kg/(m2 s)], Y and T; each column's surface temperature T_surface [K] (NaN where
+        nothing is exposed: the gas's) and the bed's height there above the grate [m] (ncol,),
+        as the bed model sees them."""
         from ...coupling.exchange import BedToGas
         g = self.gas
         width = np.diff(g.edges)
-        col, _ = g.locate(x, y)
-        seen = np.zeros(x.size)
-        if x.size:
-            sky_view(x, y, r, g.x0, g.x1, 0.05 * float(np.median(r)), seen)
-        T_s, height = g.T_cell[:, -1].copy(), np.zeros(g.ncol)
-        for c in range(g.ncol):
-            mine = (col == c) & (seen > 0.0)
-            if mine.any():                                   # weighted by what each intercepts
-                T_s[c] = float(T_surface[mine] @ seen[mine] / seen[mine].sum())
-            mine = col == c
-            if mine.any():
-                height[c] = float(np.max(y[mine] + r[mine])) - g.y_floor
+        T_s = np.where(np.isfinite(T_surface), T_surface, g.T_cell[:, -1])
         Y = g.Y_cell[:, -1]
         return BedToGas(x_edges=g.edges.copy(), mass_flux=g.G_cell[:, -1] / (width * self.depth),
                         species=tuple(self.species), Y=Y / Y.sum(axis=1, keepdims=True), T_gas=g.T_cell[:, -1].copy(),
-                        T_surface=T_s, surface_height=height)
+                        T_surface=T_s, surface_height=np.asarray(height, float).copy())

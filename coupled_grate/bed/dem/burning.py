@@ -31,11 +31,11 @@ from numba import njit
 
 from ..conversion import kernels as K
 from ..conversion.model import ConversionModel, bed_shells, fuel_mechanism
-from ..conversion.packed import ELEMENTS, PackedBed
+from ..conversion.bedheat import bed_exchange, sky_view
+from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, profile
 from .walls import wall_gap, wall_row
 
 STATE = ("mw", "mf", "mc", "ma", "V", "T", "out", "released", "heat", "gas_enthalpy")
-FRONT_SHARE = 0.01                  # a bin whose solid holds 1 % moisture (organic, char) is not dried (...)
 
 
 @njit(cache=True)
@@ -149,7 +149,20 @@ class DemConversion:
         s = self.system
         self._sync()
         pairs, walls = self.pairs()
-        self.bed.step(dt, s.x, s.y, s.r, pairs, walls)
+        m, g = self.model, self.bed.gas
+        seen = np.zeros(m.n)
+        if m.n:                                              # (an empty bed: the air passes through)
+            sky_view(s.x, s.y, s.r, g.x0, g.x1, 0.05 * float(np.median(s.r)), seen)
+        sky = 0.25 * seen / s.r                              # the share of the surface seeing the furnace
+        power = profile(self.bed.flux, s.x) * seen * self.depth
+        col, cell = g.locate(s.x, s.y)
+
+        def exchange(T, k, C):
+            q, q_wall = np.zeros(m.n), np.zeros(m.n)
+            bed_exchange(pairs[0], pairs[1], pairs[2], walls[0], walls[1], s.r, T, k, np.full(m.n, m.par[K.EPS]),
+                         sky, self.bed.k_wall, self.bed.T_wall, C, dt, q, q_wall)
+            return q, q_wall
+        self.bed.step(dt, col, cell, power, sky, exchange)
         m = self.model
         ash = (m.mw + m.mf + m.mc).sum(axis=1) == 0.0
         if ash.any() and not self.moving:                    # burnt out in a fixed bed: its ash leaves
@@ -225,7 +238,7 @@ class DemConversion:
         char and ash per bin [kg] (where the fuel dries, pyrolyses and burns out along a grate),
         and the mass-weighted mean particle temperature [K] (0 where empty); the fronts along x
         [m]: x_dried, x_pyrolysed, x_burnt, the downstream edge of the last bin whose solid still
-        holds FRONT_SHARE of moisture, organic fuel or char (-1: none anywhere)."""
+        holds packed.FRONT_SHARE of moisture, organic fuel or char (-1: none anywhere)."""
         self._sync()
         m, s = self.model, self.system
         k = np.clip(np.searchsorted(edges, s.x, side="right") - 1, 0, len(edges) - 2)
@@ -236,9 +249,7 @@ class DemConversion:
         held = np.bincount(k, shell.sum(axis=1), minlength=len(edges) - 1)
         heat = np.bincount(k, (m.T * shell).sum(axis=1), minlength=len(edges) - 1)
         out["along_T"] = np.where(held > 0.0, heat / np.maximum(held, 1e-300), 0.0)
-        for name, part in (("dried", "moisture"), ("pyrolysed", "organic"), ("burnt", "char")):
-            still = np.flatnonzero(out[f"along_{part}"] >= FRONT_SHARE * np.maximum(held, 1e-300))
-            out[f"x_{name}"] = float(edges[still[-1] + 1]) if still.size else -1.0
+        out.update(along_fronts(out, edges))
         return out
 
     def particles(self) -> dict:
@@ -256,9 +267,24 @@ class DemConversion:
                 "attrs": dict(front_temperature=self.section.front_temperature, depth=self.depth)}
 
     def bed_to_gas(self):
-        """The gas leaving the bed's top per gas column (coupling.exchange.BedToGas)."""
-        s = self.system
-        return self.bed.bed_to_gas(s.x, s.y, s.r, self.particles()["T_surface"])
+        """The gas leaving the bed's top per gas column (coupling.exchange.BedToGas): each column's
+        surface temperature from its exposed particles' surfaces, weighted by the width each
+        intercepts; its height the highest particle top."""
+        s, g = self.system, self.bed.gas
+        T_surface = self.particles()["T_surface"]
+        col, _ = g.locate(s.x, s.y)
+        seen = np.zeros(s.n)
+        if s.n:
+            sky_view(s.x, s.y, s.r, g.x0, g.x1, 0.05 * float(np.median(s.r)), seen)
+        T_s, height = np.full(g.ncol, np.nan), np.zeros(g.ncol)
+        for c in range(g.ncol):
+            mine = (col == c) & (seen > 0.0)
+            if mine.any():                                   # weighted by what each intercepts
+                T_s[c] = float(T_surface[mine] @ seen[mine] / seen[mine].sum())
+            mine = col == c
+            if mine.any():
+                height[c] = float(np.max(s.y[mine] + s.r[mine])) - g.y_floor
+        return self.bed.bed_to_gas(T_s, height)
 
     def apply(self, flux) -> None:
         """The furnace's radiation from now on (coupling.exchange.GasToBed): q_rad_in [W/m2] per
