@@ -20,6 +20,9 @@ def _parser():
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     c = sub.add_parser("check", help="validate a scene without running it")
     c.add_argument("scene")
+    for q in (r, c):
+        q.add_argument("--set", action="append", metavar="KEY=VALUE", default=[],
+                       help="change a scene key first (repeatable): --set bed.model=continuum --set time.end=60")
     pl = sub.add_parser("plot", help="write PNG figures of a run file")
     pl.add_argument("run")
     pl.add_argument("--out", help="folder for the figures (default: <run>_plots)")
@@ -33,10 +36,10 @@ def _parser():
 
 
 def _cmd_check(args):
-    from .scene.load import resolve_scene
+    from .scene.load import parse_changes, resolve_scene
     from .scene.resources import format_bytes, machine_memory
     from .scene.verify import verify
-    loaded = resolve_scene(args.scene)
+    loaded = resolve_scene(args.scene, parse_changes(args.set))
     verified = verify(loaded)
     s = loaded.scene
     if s.freeboard is not None:
@@ -59,7 +62,7 @@ def _cmd_check(args):
         if s.bed.conversion is not None:
             from .bed.conversion.model import bed_shells
             c = s.bed.conversion
-            shells = bed_shells(c, s.fuel, float(s.bed.particles.diameters[0]))
+            shells = bed_shells(c, s.fuel, float(s.bed.materials()[0].diameters[0]))
             kind = f"{'lumped' if shells == 1 else f'{shells} shells'}, conversion dt {c.dt:g} s"
             if c.mechanics == "moving":
                 from .bed.dem.materials import shortest_burning_contact_time
@@ -73,6 +76,9 @@ def _cmd_check(args):
             what += f" to {s.time.end} s"
     else:
         what = f"{s.bed.model} bed {s.bed.nx} x {s.bed.ny}, dt {s.time.dt} s to {s.time.end} s"
+        if s.bed.conversion is not None:
+            what += (f", burning {s.fuel.name} (lumped particles: the elements mix their packets), conversion dt "
+                     f"{s.bed.conversion.dt:g} s")
     print(f"{loaded.path}: ok: scene '{s.scene.name}', {what}; {verified.estimate.describe()}; "
           f"this machine has {format_bytes(machine_memory())}")
     return 0
@@ -88,8 +94,9 @@ def _cmd_scenes(args):
 
 def _cmd_run(args):
     from .run import run_scene
+    from .scene.load import parse_changes
     return run_scene(args.scene, out=args.out, restart=args.restart, progress=not args.quiet,
-                     command=" ".join(["coupled-grate"] + sys.argv[1:]))
+                     command=" ".join(["coupled-grate"] + sys.argv[1:]), changes=parse_changes(args.set))
 
 
 def _cmd_plot(args):

@@ -26,24 +26,26 @@ def _progress_bar(total, initial, name, enabled):
                 disable=not enabled, dynamic_ncols=True)
 
 
-def _scene_and_state(scene_arg, restart):
-    """The scene to run and the checkpoint state to start from (None for a fresh start)."""
+def _scene_and_state(scene_arg, restart, changes=None):
+    """The scene to run (with `changes`) and the checkpoint state to start from (None: afresh)."""
     state = None
     if restart is not None:
         state, attrs = load_checkpoint(restart)
     if scene_arg is None and restart is not None:
+        if changes:
+            raise InputError(f"{restart}: --set changes a scene, a restart continues the checkpoint's: give the scene too")
         folder = Path(str(attrs["scene_path"])).parent if attrs.get("scene_path") else None
         return load_scene_text(str(attrs["scene"]), f"{restart}[scene]", folder), state
-    return resolve_scene(scene_arg or DEFAULT_SCENE), state
+    return resolve_scene(scene_arg or DEFAULT_SCENE, changes), state
 
 
-def run_scene(scene_arg=None, *, out=None, restart=None, progress=True, command="") -> int:
+def run_scene(scene_arg=None, *, out=None, restart=None, progress=True, command="", changes=None) -> int:
     """Run a scene to its end time, writing `out` (default <scene name>.h5) and its checkpoint
     `<out stem>.checkpoint.h5`. Returns the exit code: 0, or 128 + the signal's number when
     SIGTERM / SIGINT stopped it (after the current record, with a checkpoint to continue from).
     Raises SceneError / InputError for bad input (before anything is written) and
     NumericalFailure (message naming the last checkpoint) if the run diverges."""
-    loaded, state = _scene_and_state(scene_arg, restart)
+    loaded, state = _scene_and_state(scene_arg, restart, changes)
     verified = verify(loaded)
     scene = loaded.scene
     out = Path(out or f"{scene.scene.name}.h5")

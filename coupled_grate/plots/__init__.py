@@ -1,7 +1,7 @@
 """PNG figures of a run file: `plot_run(run_path, out_dir)` writes those that suit the run.
 
 Each figure family is a module (profiles, balance, velocity, fields; particles for DEM runs;
-burning for DEM beds that convert; particle for single particles; freeboard for freeboard runs); matplotlib is imported only
+burning for beds that convert; particle for single particles; freeboard for freeboard runs); matplotlib is imported only
 when a figure is drawn, on the Agg backend.
 """
 from __future__ import annotations
@@ -36,7 +36,12 @@ def _figures(run):
     from .velocity import plot_velocity_vibration
     vib = has_vibration(run)
     feed = float(run.grid_attrs.get("feed_rate", 0.0)) > 0.0
-    return [
+    burning = []
+    if "element_T" in run.tasks:                             # a burning continuum bed
+        from .burning import plot_along_grate, plot_bed_gas, plot_element_temperature_map, plot_front
+        burning = [(plot_element_temperature_map, True), (plot_front, True), (plot_bed_gas, True),
+                   (plot_along_grate, True)]
+    return burning + [
         (plot_surface_profiles, True),
         (plot_bed_mass, True),
         (plot_inlet_outlet_per_cycle, vib and feed and len(cycle_balance(run)[1]) > 0),

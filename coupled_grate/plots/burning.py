@@ -1,5 +1,5 @@
-"""Figures of a burning DEM bed (a bed with [bed.conversion]: the fixed-bed pot, a burning grate):
-the particles' temperature map at four times, the ignition front and the bed's contents over
+"""Figures of a burning bed (a bed with [bed.conversion]: the fixed-bed pot, a burning grate, on
+the DEM or the continuum): the particles' (the elements') temperature map at four times, the ignition front and the bed's contents over
 time, the gas through the bed (temperature and O2 against height), and the bed and its gas along
 the grate."""
 from __future__ import annotations
@@ -35,6 +35,30 @@ def plot_temperature_map(run, out_dir):
         ax.set_xlabel("x [m]")
     axes[0, 0].set_ylabel("height [m]")
     fig.colorbar(coll, ax=axes[0].tolist(), label="particle temperature (hotter of surface, centre) [K]", shrink=0.9)
+    return save(fig, out_dir, "temperature_map.png")
+
+
+def plot_element_temperature_map(run, out_dir):
+    """The continuum bed's elements at four times (evenly spaced over the run) in the grate's frame
+    (x along it, y normal to it), coloured by their mean particle temperature, on one scale."""
+    n = len(run.time)
+    records = sorted({int(round(k)) for k in np.linspace(n / 4.0, n - 1, 4)})
+    T = np.asarray(run.tasks["element_T"][records], float)
+    T = np.where(T > 0.0, T, np.nan)
+    L, H = float(run.grid_attrs["length"]), float(run.grid_attrs["height"])
+    top = float(np.nanmax(run.tasks["surface_height"][records])) if n else H
+    fig, axes = new_figure(len(records), 1, figsize=(8, 1.6 * len(records) + 1.2), squeeze=False, sharex=True,
+                           constrained_layout=True)
+    hi = float(np.nanmax(T)) if np.isfinite(T).any() else 400.0
+    for ax, k, Tk in zip(axes[:, 0], records, T):
+        im = ax.imshow(Tk, origin="lower", extent=(0.0, L, 0.0, H), aspect="auto", cmap="inferno",
+                       vmin=290.0, vmax=max(hi, 300.0), interpolation="nearest")
+        ax.plot(np.asarray(run.grid["x"], float), run.tasks["surface_height"][k], "c-", lw=0.8)
+        ax.set_ylim(0.0, min(H, 1.3 * top))
+        ax.set_ylabel("y [m]")
+        ax.set_title(f"t = {run.time[k]:.0f} s", fontsize=9)
+    axes[-1, 0].set_xlabel("x along the grate [m]")
+    fig.colorbar(im, ax=axes[:, 0].tolist(), label="element's mean particle T [K]", shrink=0.9)
     return save(fig, out_dir, "temperature_map.png")
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import re
 import tomllib
 import types
 import typing
@@ -338,14 +339,36 @@ def embedded_scenes() -> dict:
     return {p.name.removesuffix(".toml"): p for p in sorted(found, key=lambda p: p.name)}
 
 
-def resolve_scene(name_or_path) -> LoadedScene:
-    """Load a scene file if `name_or_path` is one, else the embedded scene of that name."""
+def parse_changes(pairs) -> dict:
+    """`KEY=VALUE` strings (the command line's --set) as with_changes' dict: VALUE a TOML value
+    (0.5, true, [1, 2], "text"), or else taken as a string (bed.model=continuum)."""
+    changes = {}
+    for pair in pairs or ():
+        key, sep, value = pair.partition("=")
+        if not sep or not re.fullmatch(r"[A-Za-z0-9_.\[\]]+", key.strip()):
+            raise SceneError("--set", "", f"{pair!r}: give KEY=VALUE with a dotted key (bed.model=continuum)")
+        try:
+            tomllib.loads(f"v = {value}")
+            changes[key.strip()] = value
+        except tomllib.TOMLDecodeError:
+            changes[key.strip()] = '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return changes
+
+
+def resolve_scene(name_or_path, changes=None) -> LoadedScene:
+    """Load a scene file if `name_or_path` is one, else the embedded scene of that name; with
+    `changes` (scene.edit.with_changes' dict) applied to its text first."""
+    from .edit import with_changes
     if Path(name_or_path).is_file():
-        return load_scene(name_or_path)
+        if not changes:
+            return load_scene(name_or_path)
+        text = Path(name_or_path).read_text(encoding="utf-8")
+        return load_scene_text(with_changes(text, changes), name_or_path, Path(name_or_path).parent)
     scenes = embedded_scenes()
     name = str(name_or_path).removesuffix(".toml")
     if name in scenes:
-        return load_scene_text(scenes[name].read_text(encoding="utf-8"), str(scenes[name]), Path(str(scenes[name])).parent)
+        text = scenes[name].read_text(encoding="utf-8")
+        return load_scene_text(with_changes(text, changes or {}), str(scenes[name]), Path(str(scenes[name])).parent)
     close = difflib.get_close_matches(name, list(scenes), n=1)
     hint = f"; did you mean {close[0]!r}?" if close else ""
     names = ", ".join(scenes) or "(none)"

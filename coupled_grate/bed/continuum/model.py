@@ -206,6 +206,14 @@ class ContinuumBed:
 
     def grid(self) -> dict:
         """Static description of the discretisation (`/grid` of the run file)."""
+        g = self._grid()
+        if self.burning is not None:                          # the gas cells are the elements
+            g["gas_x_edges"] = g["x_edges"].copy()
+            g["gas_y_edges"] = np.arange(self.ny + 1) * self.dy
+            g["attrs"].update(front_temperature=self.burning.section.front_temperature, depth=self.width)
+        return g
+
+    def _grid(self) -> dict:
         return {"x": (np.arange(self.nx) + 0.5) * self.dx, "y": (np.arange(self.ny) + 0.5) * self.dy,
                 "x_edges": np.linspace(0.0, self.length, self.nx + 1),
                 "attrs": dict(model=self.name, length=self.length, width=self.width,
