@@ -115,6 +115,9 @@ def prepare_cells(col_of, cell_of, ncol, nz, G_in, Y_in, T_in, P, W, nasa, idx, 
                     T = T_mix
 
 
+WEAK_FLOW = 1e-3                    # of a column's air: a flow that small carries no heat worth a temperature
+
+
 @njit(cache=True)
 def _responding_temperature(nasa, W, G, H, Y, B, T0, T, th):
     """T [K] with G h(T) + B (T - T0) = H (G [kg/s], H [W], B [W/K]), by Newton from T (the left side
@@ -130,7 +133,7 @@ def _responding_temperature(nasa, W, G, H, Y, B, T0, T, th):
 
 @njit(cache=True)
 def collect_cells(col_of, cell_of, ncol, nz, dt, G_in, Y_in, T_in, P, W, nasa, idx, kmol, h_gas, q_conv, beta,
-                  G_cell, Y_cell, T_cell, status):
+                  G_cell, Y_cell, T_cell, excess, status):
     """The post-march: the gas of every cell after the particles' exchange over dt [s]: G_cell
     (ncol, nz) [kg/s] leaving each cell, Y_cell (ncol, nz, K), T_cell (ncol, nz: on entry the
     pre-march's, T0). kmol (n, 6): the particles' species released (O2 < 0), h_gas (n,) [J] the
@@ -139,8 +142,11 @@ def collect_cells(col_of, cell_of, ncol, nz, dt, G_in, Y_in, T_in, P, W, nasa, i
     solves G h(T) = H - sum beta (T - T0) / dt (H: what entered it), so that the gas and its
     particles agree on the exchange (the particles then take beta (T - T0) more: packed.py).
     A cell through which nothing flows keeps its gas and gives its heat to its particles (T = T0 +
-    H / B; with none to take it, B = 0, to the cell above). status (3,) = (1, column, cell) for the
-    first cell whose temperature did not settle from its enthalpy or left 200 to 5000 K."""
+    H / B; with none to take it, B = 0, to the cell above). A trickle through a cell (below WEAK_FLOW
+    of its column's air, or any flow where there is no air) whose temperature would leave 200 to
+    5000 K keeps its pre-march temperature, and the heat it cannot hold, excess (ncol, nz) [W], goes
+    to its particles (packed.py, by their films' shares). status (3,) = (1, column, cell) for the
+    first other cell whose temperature did not settle from its enthalpy or left 200 to 5000 K."""
     K_sp = W.shape[0]
     th = np.empty((4, K_sp))
     n = col_of.shape[0]
@@ -183,6 +189,12 @@ def collect_cells(col_of, cell_of, ncol, nz, dt, G_in, Y_in, T_in, P, W, nasa, i
             T0, B = T_cell[c, z], response[c, z]
             T = _responding_temperature(nasa, W, G, H, Y_cell[c, z], B, T0, T, th)
             if not 200.0 < T < 5000.0:
+                if G <= WEAK_FLOW * G_in[c] or G_in[c] <= 0.0:    # a trickle (no air: what its particles
+                    T = T0                                         # release) holds no heat: it stays at
+                    excess[c, z] = H - G * cell_enthalpy(nasa, W, T0, Y_cell[c, z], th)[0]   # the pre-march's
+                    H -= excess[c, z]                              # T, its particles take the rest
+                    T_cell[c, z] = T
+                    continue
                 if status[0] == 0:
                     status[0], status[1], status[2] = 1, c, z
                 T = T0

@@ -476,7 +476,7 @@ def advance_block(first, last, dt, mw, mf, mc, ma, V, T, env, par, nasa6, out):
             continue
         Tb = par[T_BOIL]
         T_surf = T[i, S - 1]
-        if S > 1 and mw[i, S - 1] > 0.0 and T_surf > Tb:        # a wet outer shell past boiling (an enthalpy
+        if mw[i, S - 1] > 0.0 and T_surf > Tb:                  # a wet outer shell past boiling (an enthalpy
             T_surf = Tb                                          # taken in after its step) is held at T_b below
         eps = par[EPS] if env[i, ENV_TRAD] > 0.0 else 0.0
         hA, esA = h * area, eps * SIGMA * area * env[i, ENV_FRAD]

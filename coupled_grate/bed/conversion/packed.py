@@ -155,8 +155,9 @@ class PackedBed:
         Gc = np.zeros((m.n, 2))
         K.o2_conductances(m.mc, m.V, m.T, e, m.par, Gc)
         T_surf = np.where(m.out[:, K.OUT_T_SURF] > 0.0, m.out[:, K.OUT_T_SURF], m.T[:, -1])
-        wet = m.mw[:, -1] > 0.0                              # a wet surface past boiling is held at T_b (kernels.py)
-        T_surf[wet] = np.minimum(T_surf[wet], m.par[K.T_BOIL])
+        if m.S == 1:                                         # a wet lumped particle past boiling exchanges at
+            wet = m.mw[:, 0] > 0.0                           # T_b (kernels.py; a thick one's surface, behind
+            T_surf[wet] = np.minimum(T_surf[wet], m.par[K.T_BOIL])   # its film, may be hotter than its node)
         Gw = np.zeros((m.n, 2))
         K.h2o_conductances(m.mw, m.V, m.T, e, m.par, dt, Gw)
         C_H2O = np.zeros_like(g.C_O2)
@@ -179,11 +180,12 @@ class PackedBed:
         self.totals["furnace"] += float(w[exposed] @ out[exposed, K.OUT_Q_RAD])
         self.totals["walls"] += float(w @ q_wall * dt)
         status = np.zeros(3, np.int64)
+        excess = np.zeros((g.ncol, g.nz))
         T_pre = g.T_cell.copy()
         collect_cells(col, cell, g.ncol, g.nz, dt, g.G_in, g.Y_in, g.T_in, g.P, self.W, self.nasa, g.idx,
                       np.ascontiguousarray(w[:, None] * out[:, K.OUT_KMOL:K.OUT_KMOL + 6]),
                       np.ascontiguousarray(w * out[:, K.OUT_H_GAS]), np.ascontiguousarray(w * out[:, K.OUT_Q_CONV]),
-                      w * beta, g.G_cell, g.Y_cell, g.T_cell, status)
+                      w * beta, g.G_cell, g.Y_cell, g.T_cell, excess, status)
         if status[0]:
             from ...core.diagnostics import NumericalFailure
             c, z = int(status[1]), int(status[2])
@@ -193,6 +195,15 @@ class PackedBed:
                 "heat capacity flow is small against their films' (the gas is marched on the particles' state at "
                 "the step's start); more primary air (bed.conversion.air) or a shorter bed.conversion.dt")
         dq = beta * (g.T_cell - T_pre)[col, cell]              # the gas's response, which the particles take
+        if excess.any():                                     # and what a trickle could not hold, by films
+            film = np.zeros((g.ncol, g.nz))
+            np.add.at(film, (col, cell), w * hA)
+            share = np.where(film[col, cell] > 0.0, hA / np.maximum(film[col, cell], 1e-300), 0.0)
+            lost = excess * dt * (film <= 0.0)
+            if np.any(lost != 0.0):
+                from ...core.diagnostics import NumericalFailure
+                raise NumericalFailure("bed gas: a cell with no particles and no air took heat it cannot hold")
+            dq += excess[col, cell] * dt * share
         K.take_heat(m.mw, m.mf, m.mc, m.ma, m.V, m.T, m.par, dq, out)
         m.check(dt)
         m.heat[:, 0] += dq
