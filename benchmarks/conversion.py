@@ -12,7 +12,6 @@ pyrolysis and char burning in the shells at once), the mean wall time of a step 
 """
 from __future__ import annotations
 
-import math
 import sys
 import time
 from pathlib import Path

@@ -106,6 +106,7 @@ def main(dem_path, continuum_path, figure=None):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+        ax2 = axes[2].twinx()
         for (k, r), style in zip(rows.items(), ("-", "--")):
             sc = 0.5 * (r["s_edges"][1:] + r["s_edges"][:-1])
             axes[0].plot(sc, 1e3 * r["thickness"], style, label=k)
@@ -115,7 +116,6 @@ def main(dem_path, continuum_path, figure=None):
                              label=f"{name} ({k})")
             axes[2].plot(sc, r["T"], style, color="k", label=f"bed T ({k})")
             segc = 0.5 * (SEGMENTS[1:] + SEGMENTS[:-1])
-            ax2 = axes[2].twinx() if k == "DEM" else ax2
             ax2.plot(segc, r["temp"], style + "o", color="C3", label=f"gas T ({k})")
         axes[0].set_ylabel("equivalent thickness [mm]")
         axes[0].legend(fontsize=8)

@@ -632,7 +632,7 @@ class Scene:
             yield from self._check_continuum_conversion()
 
     def _check_continuum_conversion(self):
-        c, b = self.bed.conversion, self.bed
+        c = self.bed.conversion
         if self.fuel is None:
             yield "fuel", "missing required table [fuel] (bed.conversion: the particles' fuel)"
             return

@@ -2,8 +2,6 @@
 restacking conserve what they move, the packed bed's conductivity lies within its physical bounds,
 and the burning lab grate on the continuum closes its balances, shrinks as it converts, restarts
 bit for bit and starts from the DEM's initial bed mass."""
-import math
-
 import numpy as np
 import pytest
 

@@ -43,10 +43,10 @@ import numpy as np
 from numba import njit
 
 from ..conversion import kernels as K
-from ..conversion.model import ConversionModel, bed_shells, fuel_mechanism
-from ..conversion.packed import ELEMENTS, PackedBed, profile, along_fronts
+from ..conversion.model import ConversionModel, fuel_mechanism
+from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, profile, summary_line
 from ..conversion.solid import SIGMA, shell_enthalpy, shell_temperature
-from .state import COUNT, ENTH, MA, MC, MF, MW, N_SHELL_FIELDS, PACKING, VOL, restack, slot, slots
+from .state import COUNT, ENTH, MA, MC, MF, MW, PACKING, VOL, restack, slot, slots
 
 B_SPHERES = 1.25                     # Zehner & Schlünder's shape factor of spheres, B = 1.25 ((1 - psi) / psi)^(10/9)
 
@@ -181,7 +181,6 @@ class ContinuumConversion:
         p = bed.pellets
         self.d0 = p.diameter
         self.S = 1                                           # lumped: the module docstring says why
-        self.thick = bed_shells(section, fuel, self.d0) > 1   # (what a DEM bed of them would take)
         self.model = ConversionModel(fuel, self.solution, self.fuel, [self.d0], section.temperature, self.S,
                                      section.pressure)
         fresh = self.model.fresh([self.d0], section.temperature)
@@ -235,7 +234,6 @@ class ContinuumConversion:
         q = np.asarray(q).reshape(-1, q.shape[-1])
         part = {name: q[:, 2 + k * S:2 + (k + 1) * S].sum(axis=0, keepdims=True)
                 for name, k in (("mw", MW), ("mf", MF), ("mc", MC), ("ma", MA))}
-        part["T"] = np.full((1, S), 300.0)
         mass = float(sum(part[k].sum() for k in ("mw", "mf", "mc", "ma")))
         return mass, float(q[:, 2 + ENTH * S:2 + (ENTH + 1) * S].sum()), self.model.elements(part)[0]
 
@@ -392,14 +390,8 @@ class ContinuumConversion:
                 "gas_out": t["gas_mass"], "air_in": t["air_mass"], "furnace": t["furnace"], "walls": t["walls"]}
 
     def summary(self) -> str:
-        """One line for the end of a run (as the DEM's)."""
-        b = self.balance()
-        fed = self.initial[0] + b["fed"]
-        unburnt = b["unburnt_out"]
-        return (f"solid in {fed:.4g} kg (initial and fed), in the bed {b['solid']:.4g} kg; out: gas "
-                f"{b['gas_out'] - b['air_in']:.4g} kg net of the air, solid {b['solid_out']:.4g} kg, of which not "
-                f"burnt out {unburnt:.4g} kg ({100.0 * unburnt / max(fed, 1e-300):.2g} % of the solid in); balances "
-                f"mass {b['mass']:.1e}, energy {b['energy']:.1e}, elements {np.abs(b['elements']).max():.1e}")
+        """One line for the end of a run (packed.summary_line)."""
+        return summary_line(self.balance(), self.initial[0])
 
     def outputs(self) -> dict:
         """The burning bed's record: the DEM's scalars and gas, and the element fields."""

@@ -69,6 +69,18 @@ def along_fronts(along, edges):
     return out
 
 
+def summary_line(b, initial) -> str:
+    """The end-of-run line of a burning bed from its balance() `b` and its initial solid [kg]: what
+    came in, what the bed holds, what left (gas, ash, fuel not burnt out: a grate too short or a
+    feed too high for its air), the balances."""
+    fed = initial + b["fed"]
+    unburnt = b["unburnt_out"]
+    return (f"solid in {fed:.4g} kg (initial and fed), in the bed {b['solid']:.4g} kg; out: gas "
+            f"{b['gas_out'] - b['air_in']:.4g} kg net of the air, solid {b['solid_out']:.4g} kg, of which not "
+            f"burnt out {unburnt:.4g} kg ({100.0 * unburnt / max(fed, 1e-300):.2g} % of the solid in); balances "
+            f"mass {b['mass']:.1e}, energy {b['energy']:.1e}, elements {np.abs(b['elements']).max():.1e}")
+
+
 class PackedBed:
     """model: ConversionModel of the bed's particles; x0, x1 [m]: the bed's extent along x; y_floor
     [m]: the grate's height; height [m]: the domain's; section: [bed.conversion]; depth [m]: the

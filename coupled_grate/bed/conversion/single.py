@@ -15,7 +15,6 @@ criterion for the characteristic length V / A = d / 6).
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 

@@ -32,7 +32,7 @@ from numba import njit
 from ..conversion import kernels as K
 from ..conversion.model import ConversionModel, bed_shells, fuel_mechanism
 from ..conversion.bedheat import bed_exchange, sky_view
-from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, profile
+from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, profile, summary_line
 from .walls import wall_gap, wall_row
 
 STATE = ("mw", "mf", "mc", "ma", "V", "T", "out", "released", "heat", "gas_enthalpy")
@@ -208,13 +208,7 @@ class DemConversion:
     def summary(self) -> str:
         """One line for the end of a run: what came in, what the bed holds, what left (gas, ash,
         fuel not burnt out: a grate too short or a feed too high for its air), the balances."""
-        b = self.balance()
-        fed = self.initial[0] + b["fed"]
-        unburnt = b["unburnt_out"]
-        return (f"solid in {fed:.4g} kg (initial and fed), in the bed {b['solid']:.4g} kg; out: gas "
-                f"{b['gas_out'] - b['air_in']:.4g} kg net of the air, solid {b['solid_out']:.4g} kg, of which not "
-                f"burnt out {unburnt:.4g} kg ({100.0 * unburnt / max(fed, 1e-300):.2g} % of the solid in); balances "
-                f"mass {b['mass']:.1e}, energy {b['energy']:.1e}, elements {np.abs(b['elements']).max():.1e}")
+        return summary_line(self.balance(), self.initial[0])
 
     def outputs(self) -> dict:
         self._sync()
