@@ -72,7 +72,8 @@ def summary(run):
     s_edges, parts, T, scale, last = along(run)
     tk = run.tasks
     front = float(run.grid_attrs["front_temperature"])
-    hot = np.flatnonzero(np.nan_to_num(T) >= front)
+    crest = int(np.argmax(parts.sum(axis=0)))               # the feed's heap: ignition is downstream of it
+    hot = np.flatnonzero((np.nan_to_num(T) >= front) & (np.arange(T.size) >= crest))
     ignition = float(s_edges[hot[0]]) if hot.size else float("nan")
     fronts = {}
     for name in ("x_dried", "x_pyrolysed", "x_burnt"):
@@ -82,7 +83,10 @@ def summary(run):
     mass = float(parts.sum())
     thickness = parts.sum(axis=0) / (BULK * WIDTH * np.diff(s_edges))
     flux, temp = gas(run, last)
-    return dict(ignition=ignition, mass=mass, s_edges=s_edges, thickness=thickness, parts=parts, T=T, flux=flux,
+    t = np.asarray(run.time, float)
+    k = int(np.searchsorted(t, t[-1] - 100.0))
+    fed, out = (float(tk[n][-1] - tk[n][k]) for n in ("fed_mass", "out_mass"))
+    return dict(ignition=ignition, mass=mass, fed=fed, out=out, s_edges=s_edges, thickness=thickness, parts=parts, T=T, flux=flux,
                 temp=temp, t0=float(run.time[last][0]), t1=float(run.time[-1]), **fronts)
 
 
@@ -92,11 +96,13 @@ def main(dem_path, continuum_path, figure=None):
     rows = {k: summary(r) for k, r in runs.items()}
     print(f"means over the last quarter ({rows['DEM']['t0']:.0f}-{rows['DEM']['t1']:.0f} s); s along the plate [m]")
     print(f"{'model':>10s} {'ignition':>8s} {'dried':>6s} {'pyrol.':>6s} {'burnt':>6s} {'bed [kg]':>8s} "
-          f"{'thickness mean/max [mm]':>23s}")
+          f"{'thickness mean/max [mm]':>23s} {'fed / out, last 100 s [kg]':>27s}")
     for k, r in rows.items():
+        scale = WIDTH / float(runs[k].grid_attrs["depth"]) if runs[k].grid_attrs.get("model") == "dem" else 1.0
         print(f"{k:>10s} {r['ignition']:8.3f} {r['x_dried']:6.3f} {r['x_pyrolysed']:6.3f} {r['x_burnt']:6.3f} "
               f"{r['mass']:8.3f} {1e3 * np.mean(r['thickness'][r['thickness'] > 0]):11.1f} / "
-              f"{1e3 * r['thickness'].max():9.1f}")
+              f"{1e3 * r['thickness'].max():9.1f} {scale * r['fed']:12.3f} / {scale * r['out']:.3f} "
+              f"({100.0 * (r['out'] / r['fed'] - 1.0):+.1f} %)")
     print("gas leaving per segment: mass flux [kg/(m2 s)] / T [K]")
     print(f"{'model':>10s} " + " ".join(f"{f'{a:.1f}-{b:.1f} m':>16s}" for a, b in zip(SEGMENTS[:-1], SEGMENTS[1:])))
     for k, r in rows.items():

@@ -192,7 +192,7 @@ class ContinuumBed:
                 "fill": self.fill(), "u": 0.5 * (self.u[:, 1:] + self.u[:, :-1]), "v": self.v.copy(),
                 "u_integral": 0.5 * (self.u_int[:, 1:] + self.u_int[:, :-1]),
                 "v_integral": self.v_int.copy(), "u_face": self.u.copy(),
-                "bed_mass": b["bed"], "fed_mass": b["fed"], "out_bed_mass": b["out_bed"],
+                "bed_mass": b["bed"], "fed_mass": b["fed"], "out_mass": b["out"], "out_bed_mass": b["out_bed"],
                 "out_particles_mass": b["out_particles"], "airborne_mass": b["airborne"],
                 "vibration_acceleration": self.vibration.at(self.time),
                 "substeps": self.counters[stepper.SUBSTEPS],
