@@ -64,7 +64,8 @@ def plot_element_temperature_map(run, out_dir):
 
 def plot_front(run, out_dir):
     """The ignition front's height (the lowest particle at the front temperature) and the bed's top;
-    the bed's moisture, organic fuel, char and ash; the hottest particle and the gas leaving."""
+    the bed's moisture, organic fuel, char and ash; the hottest particle and the gas leaving, and
+    the heat the bed's reactions release (net of drying and pyrolysis)."""
     t, tk = run.time, run.tasks
     fig, (a, b, c) = new_figure(3, 1, figsize=(7, 8), sharex=True)
     front = np.where(tk["front_height"] >= 0.0, tk["front_height"], np.nan)
@@ -81,7 +82,12 @@ def plot_front(run, out_dir):
     c.plot(t, tk["gas_T_out"].mean(axis=1), label="gas leaving the bed")
     c.set_ylabel("T [K]")
     c.set_xlabel("t [s]")
-    c.legend(fontsize=8)
+    c.legend(fontsize=8, loc="upper left")
+    if "heat_released" in tk and len(t) > 1:              # the reactions' net heat, per record interval
+        c2 = c.twinx()
+        c2.plot(0.5 * (t[1:] + t[:-1]), np.diff(tk["heat_released"]) / np.diff(t) / 1e3, "C3-", lw=0.8,
+                label="heat released in the bed")
+        c2.set_ylabel("heat released in the bed [kW]", color="C3")
     return save(fig, out_dir, "front.png")
 
 

@@ -192,3 +192,16 @@ def test_set_switches_the_bed_model_and_names_a_bad_choice():
         load_scene_text(with_changes(text, parse_changes(["bed.model=roller"])), "x")
     with pytest.raises(SceneError, match="bed.conversion.model.*'shells'"):
         load_scene_text(with_changes(text, {"bed.model": '"continuum"', "bed.conversion.model": '"shells"'}), "x")
+
+
+def test_the_heat_released_in_the_bed_is_bounded_by_its_char_burning_to_co2(burning_grate):
+    """The heat the bed's reactions released (the fall of the formation enthalpies of solid and
+    gas, packed.heat_released): the bed's only exothermic reaction is the char's oxidation
+    (drying, pyrolysis at 150 kJ/kg and gasification take heat; its gas does not burn), at most
+    C + O2 -> CO2, 393.5 MJ per kmol of O2 taken, and what drying and pyrolysis take lowers it.
+    By 130 s: positive (the burning outweighs them) and below the CO2 bound (observed 0.20 of it:
+    the char burns mostly to CO, 221 MJ per kmol of O2, and the feed dries and pyrolyses)."""
+    b = burning_grate.burning.balance()
+    o2 = burning_grate.burning.bed.totals["o2_taken"]
+    assert o2 > 0.0
+    assert 0.0 < b["heat_released"] < 393.5e6 * o2

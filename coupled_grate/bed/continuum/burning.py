@@ -44,7 +44,7 @@ from numba import njit
 
 from ..conversion import kernels as K
 from ..conversion.model import ConversionModel, fuel_mechanism
-from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, profile, summary_line
+from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, heat_released, profile, summary_line
 from ..conversion.solid import SIGMA, shell_enthalpy, shell_temperature
 from .state import COUNT, ENTH, MA, MC, MF, MW, PACKING, VOL, restack, slot, slots
 
@@ -200,6 +200,7 @@ class ContinuumConversion:
         self.Q = self.initial_contents(bed.col_mass)
         self.steps = 0
         self.initial = self.holdings()
+        self.initial_formation = self.formation(self.Q)
 
     def _contents(self, state, N=1.0):
         """The contents vector (state.py's slots) of N particles of `state` (a `fresh` dict, one row)."""
@@ -236,6 +237,13 @@ class ContinuumConversion:
                 for name, k in (("mw", MW), ("mf", MF), ("mc", MC), ("ma", MA))}
         mass = float(sum(part[k].sum() for k in ("mw", "mf", "mc", "ma")))
         return mass, float(q[:, 2 + ENTH * S:2 + (ENTH + 1) * S].sum()), self.model.elements(part)[0]
+
+    def formation(self, q):
+        """Formation enthalpy [J] of contents q (..., nq): their moisture's and organic fuel's."""
+        S, par = self.S, self.model.par
+        q = np.asarray(q)
+        return float(q[..., 2 + MW * S:2 + (MW + 1) * S].sum() * par[K.HF_WATER]
+                     + q[..., 2 + MF * S:2 + (MF + 1) * S].sum() * par[K.HF_ORG])
 
     def holdings(self):
         """What the bed and its overbed particles in the air hold: (mass, enthalpy, elements)."""
@@ -311,6 +319,7 @@ class ContinuumConversion:
         mass, H, E = self._sums(self.q_fresh[None, :])
         t["fed_mass"] += particles * mass
         t["fed_enthalpy"] += particles * H
+        t["fed_formation"] += particles * self.formation(self.q_fresh)
         for e, v in zip(ELEMENTS, E):
             t[f"fed_{e}"] += particles * float(v)
 
@@ -320,6 +329,7 @@ class ContinuumConversion:
         mass, H, E = self._sums(self.q_out[None, :])
         t["out_mass"] += mass
         t["out_enthalpy"] += H
+        t["out_formation"] += self.formation(self.q_out)
         for e, v in zip(ELEMENTS, E):
             t[f"out_{e}"] += float(v)
         t["out_unburnt"] += float(self.q_out[2 + MW * S:2 + MA * S].sum())
@@ -385,7 +395,9 @@ class ContinuumConversion:
         air = np.array([t[f"air_{e}"] + t[f"fed_{e}"] for e in ELEMENTS])
         gas = np.array([t[f"gas_{e}"] + t[f"out_{e}"] for e in ELEMENTS])
         element_res = (E0 + air - E - gas) / np.maximum(E0 + air, 1e-300)
+        held = self.formation(self.Q) + self.grid.airborne() * self.formation(self.q_fresh)
         return {"mass": mass_res, "energy": energy / max(scale, 1e-300), "elements": element_res, "solid": mass,
+                "heat_released": heat_released(t, self.initial_formation, held),
                 "fed": t["fed_mass"], "solid_out": t["out_mass"], "unburnt_out": t["out_unburnt"],
                 "gas_out": t["gas_mass"], "air_in": t["air_mass"], "furnace": t["furnace"], "walls": t["walls"]}
 
@@ -407,7 +419,8 @@ class ContinuumConversion:
                "front_height": float(rows.min() * self.grid.dy) if rows.size else -1.0,
                "gas_T": g.T_cell.copy(), "gas_O2": g.Y_cell[:, :, self.bed.species.index("O2")].copy(),
                "gas_mass_flux": top.mass_flux, "gas_T_out": top.T_gas, "gas_Y_out": top.Y, "surface_T": top.T_surface,
-               "heat_furnace": b["furnace"], "unburnt_out": b["unburnt_out"], "balance_mass": b["mass"],
+               "heat_furnace": b["furnace"], "heat_released": b["heat_released"], "unburnt_out": b["unburnt_out"],
+               "balance_mass": b["mass"],
                "balance_energy": b["energy"], "balance_elements": b["elements"]}
         out.update(f)
         return out
@@ -427,7 +440,8 @@ class ContinuumConversion:
                 "flux": np.array(self.bed.flux, float).reshape(-1, 2), "T_guess": self.T_guess.copy(),
                 "q_out": self.q_out.copy(), "totals": np.array([t[k] for k in sorted(t)]),
                 "steps": np.int64(self.steps), "Q": self.Q.copy(),
-                "initial": np.concatenate([[self.initial[0], self.initial[1]], self.initial[2]])}
+                "initial": np.concatenate([[self.initial[0], self.initial[1]], self.initial[2]]),
+                "initial_formation": np.float64(self.initial_formation)}
 
     def restore(self, st: dict) -> None:
         g, t = self.bed.gas, self.bed.totals
@@ -444,4 +458,5 @@ class ContinuumConversion:
         self.steps = int(st["steps"])
         ini = np.asarray(st["initial"])
         self.initial = (float(ini[0]), float(ini[1]), ini[2:].copy())
+        self.initial_formation = float(st["initial_formation"])
         self.bed.props = self.bed._cell_properties()

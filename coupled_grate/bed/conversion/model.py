@@ -245,6 +245,12 @@ class ConversionModel:
         K.particle_enthalpies(*(np.ascontiguousarray(a[k]) for k in ("mw", "mf", "mc", "ma", "T")), self.par, H)
         return H
 
+    def formation(self, state=None):
+        """Formation enthalpy [J] per particle: its moisture's and organic fuel's (char and ash: 0,
+        the reference); what the bed's reactions turn into heat is the fall of this and the gas's."""
+        a = self._arrays(state)
+        return a["mw"].sum(axis=1) * self.par[K.HF_WATER] + a["mf"].sum(axis=1) * self.par[K.HF_ORG]
+
     def elements(self, state=None):
         """kmol of C, H, O, N per particle in the solid (the organic's fractions, char as carbon,
         moisture as H2O)."""

@@ -69,6 +69,14 @@ def along_fronts(along, edges):
     return out
 
 
+def heat_released(totals, initial, held) -> float:
+    """The heat [J] the bed's reactions released over the run: the formation enthalpy that came in
+    (the initial solid's, `initial`, the fed solid's and the air's) less what is held (`held`) and
+    what left (the gas's and the solid's), all at 298.15 K (ConversionModel.formation)."""
+    t = totals
+    return initial + t["fed_formation"] + t["air_formation"] - held - t["gas_formation"] - t["out_formation"]
+
+
 def summary_line(b, initial) -> str:
     """The end-of-run line of a burning bed from its balance() `b` and its initial solid [kg]: what
     came in, what the bed holds, what left (gas, ash, fuel not burnt out: a grate too short or a
@@ -77,7 +85,8 @@ def summary_line(b, initial) -> str:
     unburnt = b["unburnt_out"]
     return (f"solid in {fed:.4g} kg (initial and fed), in the bed {b['solid']:.4g} kg; out: gas "
             f"{b['gas_out'] - b['air_in']:.4g} kg net of the air, solid {b['solid_out']:.4g} kg, of which not "
-            f"burnt out {unburnt:.4g} kg ({100.0 * unburnt / max(fed, 1e-300):.2g} % of the solid in); balances "
+            f"burnt out {unburnt:.4g} kg ({100.0 * unburnt / max(fed, 1e-300):.2g} % of the solid in); heat released "
+            f"in the bed {b['heat_released'] / 1e6:.4g} MJ; balances "
             f"mass {b['mass']:.1e}, energy {b['energy']:.1e}, elements {np.abs(b['elements']).max():.1e}")
 
 
@@ -114,6 +123,10 @@ class PackedBed:
                        "gas_enthalpy": 0.0, "ash_mass": 0.0, "ash_enthalpy": 0.0}
         self.totals.update({f"{way}_{e}": 0.0 for way in ("air", "gas") for e in ELEMENTS})
         self.atoms = np.array([[sol.n_atoms(k, e) for e in ELEMENTS] for k in self.species]) / self.W[:, None]
+        import cantera as ct
+        sol.TP = 298.15, ct.one_atm
+        self.hf = np.asarray(sol.partial_molar_enthalpies, float) / self.W     # J/kg at 298.15 K
+        self.totals.update(air_formation=0.0, gas_formation=0.0, fed_formation=0.0, out_formation=0.0, o2_taken=0.0)
 
     # ---------------------------------------------------------------- the gas cells' properties
     def _cell_properties(self):
@@ -190,6 +203,7 @@ class PackedBed:
         beta = np.where(boiling, 0.0, C_out * -np.expm1(-hA * dt / C_out))   # dq/dT_gas of the step [J/K]
         out = m.advance(dt)
         self.totals["furnace"] += float(w[exposed] @ out[exposed, K.OUT_Q_RAD])
+        self.totals["o2_taken"] -= float(w @ out[:, K.OUT_KMOL])               # kmol of O2 the char took
         self.totals["walls"] += float(w @ q_wall * dt)
         status = np.zeros(3, np.int64)
         excess = np.zeros((g.ncol, g.nz))
@@ -227,6 +241,8 @@ class PackedBed:
         mixture_thermo(self.nasa, self.W, g.T_cell[:, -1].copy(), np.ascontiguousarray(g.Y_cell[:, -1]), cp, h)
         self.totals["gas_mass"] += float(top.sum() * dt)
         self.totals["gas_enthalpy"] += float(top @ h * dt)
+        self.totals["gas_formation"] += float(top @ (g.Y_cell[:, -1] @ self.hf) * dt)
+        self.totals["air_formation"] += float(g.G_in @ (g.Y_in @ self.hf) * dt)
         for j, el in enumerate(ELEMENTS):                    # kmol of each element in and out
             self.totals[f"air_{el}"] += float(g.G_in @ (g.Y_in @ self.atoms[:, j]) * dt)
             self.totals[f"gas_{el}"] += float(top @ (g.Y_cell[:, -1] @ self.atoms[:, j]) * dt)

@@ -32,7 +32,7 @@ from numba import njit
 from ..conversion import kernels as K
 from ..conversion.model import ConversionModel, bed_shells, fuel_mechanism
 from ..conversion.bedheat import bed_exchange, sky_view
-from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, profile, summary_line
+from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, heat_released, profile, summary_line
 from .walls import wall_gap, wall_row
 
 STATE = ("mw", "mf", "mc", "ma", "V", "T", "out", "released", "heat", "gas_enthalpy")
@@ -84,6 +84,7 @@ class DemConversion:
             system.spawn, system.on_remove = self._spawn, self._leaving
         self.steps = 0
         self.initial = self._holdings()
+        self.initial_formation = float(self.model.formation().sum())
         self.released_before = np.zeros(6)
 
     def _mechanical_mass(self, m):
@@ -101,6 +102,7 @@ class DemConversion:
         m = model.mass(state)
         t["fed_mass"] += float(m.sum())
         t["fed_enthalpy"] += float(model.enthalpy(state).sum())
+        t["fed_formation"] += float(model.formation(state).sum())
         for e, v in zip(ELEMENTS, model.elements(state).sum(axis=0)):
             t[f"fed_{e}"] += float(v)
         fields = {f"conv_{name}": value for name, value in state.items()}
@@ -115,6 +117,7 @@ class DemConversion:
         t["out_mass"] += float(m.mass(rows).sum())
         t["out_unburnt"] += float((rows["mw"] + rows["mf"] + rows["mc"]).sum())
         t["out_enthalpy"] += float(m.enthalpy(rows).sum())
+        t["out_formation"] += float(m.formation(rows).sum())
         for e, v in zip(ELEMENTS, m.elements(rows).sum(axis=0)):
             t[f"out_{e}"] += float(v)
         self.released_before += m.released[mask].sum(axis=0)
@@ -202,6 +205,7 @@ class DemConversion:
         gas = np.array([t[f"gas_{e}"] + t[f"out_{e}"] for e in ELEMENTS])
         element_res = (E0 + air - E - gas) / np.maximum(E0 + air, 1e-300)
         return {"mass": mass_res, "energy": energy / max(scale, 1e-300), "elements": element_res, "solid": mass,
+                "heat_released": heat_released(t, self.initial_formation, float(self.model.formation().sum())),
                 "fed": t["fed_mass"], "solid_out": t["out_mass"] + t["ash_mass"], "unburnt_out": t["out_unburnt"],
                 "gas_out": t["gas_mass"], "air_in": t["air_mass"], "furnace": t["furnace"], "walls": t["walls"]}
 
@@ -223,7 +227,8 @@ class DemConversion:
                 "gas_T": g.T_cell.copy(), "gas_O2": g.Y_cell[:, :, self.bed.species.index("O2")].copy(),
                 "gas_mass_flux": top.mass_flux, "gas_T_out": top.T_gas, "gas_Y_out": top.Y,
                 "surface_T": top.T_surface,
-                "heat_furnace": b["furnace"], "unburnt_out": b["unburnt_out"], "balance_mass": b["mass"],
+                "heat_furnace": b["furnace"], "heat_released": b["heat_released"], "unburnt_out": b["unburnt_out"],
+                "balance_mass": b["mass"],
                 "balance_energy": b["energy"],
                 "balance_elements": b["elements"]}
 
@@ -296,7 +301,8 @@ class DemConversion:
               "flux": np.array(self.bed.flux, float).reshape(-1, 2),
               "released_before": self.released_before.copy(),
               "totals": np.array([t[k] for k in sorted(t)]), "steps": np.int64(self.steps),
-              "initial": np.concatenate([[self.initial[0], self.initial[1]], self.initial[2]])}
+              "initial": np.concatenate([[self.initial[0], self.initial[1]], self.initial[2]]),
+              "initial_formation": np.float64(self.initial_formation)}
         return st
 
     def restore(self, st: dict) -> None:
@@ -312,5 +318,6 @@ class DemConversion:
         self.released_before = np.array(st["released_before"])
         ini = np.asarray(st["initial"])
         self.initial = (float(ini[0]), float(ini[1]), ini[2:].copy())
+        self.initial_formation = float(st["initial_formation"])
         self.bed.props = self.bed._cell_properties()
         self._sync()
