@@ -30,9 +30,10 @@ is also where heat comes from:
   char-burning packet's thin ash shell could not pass on what its neighbours draw.)
 - the furnace: the surface layer one fed diameter d deep takes the column's incident flux q dx W,
   each element of it in proportion to the packing mass it holds there (a column thinner than that
-  intercepts its share, the rest falling on the grate between its particles), and exposes
-  dx W / d^2 particles' upper halves (the DEM slice's exposure: a particle of the surface
-  intercepts d x d) for the emission, shared among its N particles.
+  intercepts its share, the rest falling on the grate between its particles), and exposes that
+  share of dx W / d^2 particles' upper halves (d their present mean diameter: the DEM slice's
+  exposure, a particle of the surface intercepting d x d) for the emission, shared among its N
+  particles.
 The step's error is first order in dt, as the DEM's burning bed's.
 """
 from __future__ import annotations
@@ -296,8 +297,9 @@ class ContinuumConversion:
 
     def _exposure(self, Q, occ_i, occ_j, N, m_full):
         """(power [W], sky share) per occupied element's mean particle: the surface layer, one fed
-        diameter deep, takes each column's q(x) dx W by packing mass and exposes dx W / d^2 upper
-        half-spheres (module docstring)."""
+        diameter deep, takes each column's q(x) dx W by packing mass, and the share of it an element
+        holds exposes that share of dx W / d^2 upper half-spheres, d its particles' present mean
+        diameter (module docstring)."""
         g = self.grid
         P = Q[:, :, PACKING]
         top = P.sum(axis=0)
@@ -309,7 +311,8 @@ class ContinuumConversion:
         q = profile(self.bed.flux, x)
         a = share[occ_i, occ_j]
         power = q[occ_j] * g.dx * g.width * a / N
-        sky = np.minimum(0.5, 0.5 * g.dx * g.width / self.d0 ** 2 * a / N)
+        d = (6.0 / np.pi * Q[occ_i, occ_j, 2 + VOL * self.S:2 + (VOL + 1) * self.S].sum(axis=1) / N) ** (1.0 / 3.0)
+        sky = np.minimum(0.5, 0.5 * g.dx * g.width / d ** 2 * a / N)
         return power, sky
 
     # ---------------------------------------------------------------- what came and went
