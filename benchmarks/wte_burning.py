@@ -65,7 +65,7 @@ def main(seconds=4.0, names=("reverse_acting_grate_burning", "roller_grate_burni
     for name in names:
         r = measure(name, seconds)
         print(f"{r['name']:>30s} {r['n']:9d} {r['dt']:8.2g} {r['overlap']:13.3f} {r['wall']:8.1f} {r['ns']:9.1f} "
-              f"{r['conv']:10.2f} {r['run600'] / 3600:9.1f} {r['residence']:13.0f} {r['steady'] / 3600:10.1f}")
+              f"{r['conv']:10.3f} {r['run600'] / 3600:9.1f} {r['residence']:13.0f} {r['steady'] / 3600:10.1f}")
         print(f"{'':>30s} bed {r['mass']:.1f} kg in the slice, fed {r['rate'] * 1e3:.1f} g/s; settling took "
               f"{r['built']:.0f} s; {r['n_end']} particles at the end")
 
