@@ -196,17 +196,49 @@ class ConversionModel:
         particle whose step failed (a non-finite temperature, one above T_MAX, a negative mass, a
         volatile split that does not fit the species)."""
         self.par[K.T_PYR] = pyrolysis_cutoff(self.par, dt)
+        burning = np.flatnonzero(self.mc.sum(axis=1) > 0.0)   # (the char's: what a retry needs)
+        before = [a[burning].copy() for a in (self.mw, self.mf, self.mc, self.ma, self.V, self.T)]
         args = (float(dt), self.mw, self.mf, self.mc, self.ma, self.V, self.T, self.env, self.par, self.nasa6, self.out)
         if self.parallel:
             import numba
             K.advance_parallel(*args, 4 * numba.get_num_threads())
         else:
             K.advance_serial(*args)
+        failed = np.isin(self.out[burning, K.OUT_STATUS], (K.TOO_HOT, K.NONFINITE))
+        if failed.any():
+            self._substeps(dt, burning[failed], [a[failed] for a in before])
         self.check(dt)
         self.released += self.out[:, K.OUT_KMOL:K.OUT_KMOL + K.N_SPECIES]
         self.heat += self.out[:, [K.OUT_Q_CONV, K.OUT_Q_RAD, K.OUT_Q_EXT]]
         self.gas_enthalpy += self.out[:, K.OUT_H_GAS]
         return self.out
+
+    SUBSTEPS = (4, 16, 64, 256)
+
+    def _substeps(self, dt, rows, before):
+        """Step `rows` again from their state `before` in n equal sub-steps (the fewest of
+        SUBSTEPS that succeed), their exchanges summed into out. A nearly burnt-out char particle
+        (a milligram of char and ash at 3000 K) holds too little heat for its char's burning at
+        the step's start and its cooling after it to balance within one step of the bed's length
+        (its time constant is milliseconds): its own shorter steps do (tested)."""
+        for n in self.SUBSTEPS:
+            state = [a.copy() for a in before]
+            env, out, total = self.env[rows].copy(), np.zeros((rows.size, K.N_OUT)), np.zeros((rows.size, K.N_OUT))
+            self.par[K.T_PYR] = pyrolysis_cutoff(self.par, dt / n)
+            ok = True
+            for _ in range(n):
+                K.advance_serial(dt / n, *state, env, self.par, self.nasa6, out)
+                total[:, :K.OUT_T_SURF] += out[:, :K.OUT_T_SURF]
+                if np.any(out[:, K.OUT_STATUS] != K.OK):
+                    ok = False
+                    break
+            self.par[K.T_PYR] = pyrolysis_cutoff(self.par, dt)
+            if ok:
+                for a, s in zip((self.mw, self.mf, self.mc, self.ma, self.V, self.T), state):
+                    a[rows] = s
+                total[:, K.OUT_T_SURF:] = out[:, K.OUT_T_SURF:]
+                self.out[rows] = total
+                return
 
     def check(self, dt):
         """NumericalFailure naming the first particle whose step of dt [s] failed (out's status)."""

@@ -299,3 +299,30 @@ def test_auto_lumps_a_particle_below_biot_0_1_where_its_shells_would_agree_to_5_
             worst = max(worst, abs(T - lumped.model.T[0, 0]) / 100.0)
     assert worst < 0.08, worst
     assert _inert(particle__model='"auto"', particle__gas__heat_transfer_coefficient=100.0, **common).shells > 1
+
+
+def test_a_nearly_burnt_out_char_particle_cools_at_the_beds_step_instead_of_running_away():
+    """A milligram of char and ash (2.8 mm, lumped) at 3360 K in air at 327 K, seen by cold
+    surroundings: it radiates some 160 W against the 6 W of its film-limited burning, so it must
+    cool. Its time constant is milliseconds: one 0.1 s step (a bed's) put its char's heat at the
+    step's start into it before its cooling and passed 3500 K; the model steps such a particle again
+    in sub-steps (ConversionModel._substeps). It cools below 2600 K (4, 16, 64 sub-steps give 2486,
+    2325, 2294 K), and its step conserves mass (the solid lost is the species released, O2 taken
+    counted negative) and energy (its enthalpy's change is the heat it received less the enthalpy
+    its gases carried) to round-off (bound 1e-12 relative)."""
+    from coupled_grate.bed.conversion.model import ConversionModel, fuel_mechanism
+
+    from ....conftest import scene as scene_of
+    s = scene_of("single_particle_pellet")
+    sol, f = fuel_mechanism(s.fuel)
+    m = ConversionModel(s.fuel, sol, f, [0.0028], 3362.0, 1)
+    m.mw[:], m.mf[:], m.mc[:], m.ma[:], m.V[:] = 1.46e-15, 1.48e-12, 4.68e-7, 4.84e-7, 1.1e-8
+    Y = np.zeros(sol.n_species)
+    Y[sol.species_index("O2")], Y[sol.species_index("N2")] = 0.233, 0.767
+    m.set_gas(327.0, Y, 101325.0, velocity=0.33, T_rad=300.0)
+    M0, H0 = m.mass().sum(), m.enthalpy().sum()
+    out = m.advance(0.1)
+    assert out[0, K.OUT_STATUS] == K.OK and 300.0 < m.T[0, 0] < 2600.0
+    assert M0 - m.mass().sum() == pytest.approx(float(m.released[0] @ m.W6), rel=1e-12)
+    received = out[0, K.OUT_Q_CONV] + out[0, K.OUT_Q_RAD] + out[0, K.OUT_Q_EXT] - out[0, K.OUT_H_GAS]
+    assert m.enthalpy().sum() - H0 == pytest.approx(received, rel=1e-12, abs=1e-12 * abs(H0))
