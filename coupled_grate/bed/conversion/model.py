@@ -196,7 +196,8 @@ class ConversionModel:
         particle whose step failed (a non-finite temperature, one above T_MAX, a negative mass, a
         volatile split that does not fit the species)."""
         self.par[K.T_PYR] = pyrolysis_cutoff(self.par, dt)
-        burning = np.flatnonzero(self.mc.sum(axis=1) > 0.0)   # (the char's: what a retry needs)
+        burning = np.flatnonzero((self.mc.sum(axis=1) > 0.0) & (self.T.max(axis=1) > 1000.0))   # (hot char: what
+                                                             # a retry may need; others fail as before)
         before = [a[burning].copy() for a in (self.mw, self.mf, self.mc, self.ma, self.V, self.T)]
         args = (float(dt), self.mw, self.mf, self.mc, self.ma, self.V, self.T, self.env, self.par, self.nasa6, self.out)
         if self.parallel:
