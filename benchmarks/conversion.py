@@ -56,7 +56,7 @@ def thick(figure=True):
 def step(n=10_000, shells=10):
     import numba
     from tests.unit.bed.conversion.helpers import particle
-    from coupled_grate.bed.conversion.model import ConversionModel
+    from coupled_grate.bed.conversion.model import RETRY_ABOVE, ConversionModel
     p = particle()
     proto = ConversionModel(p.fuel_section, p.solution, p.fuel, np.full(n, 0.006), 300.0, shells)
     proto.set_gas(1200.0, p.Y, 101325.0, velocity=1.0, T_rad=1200.0)
@@ -79,6 +79,12 @@ def step(n=10_000, shells=10):
         wall = (time.perf_counter() - t0) / reps
         print(f"  {'threaded' if parallel else 'serial'} on {threads} thread(s): {wall * 1e3:.2f} ms per step "
               f"({wall / (n * shells) * 1e9:.0f} ns per shell)")
+    t0 = time.perf_counter()                                # what the retry keeps (ConversionModel._substeps)
+    for _ in range(20):
+        hot = np.flatnonzero((proto.mc.sum(axis=1) > 0.0) & (proto.T.max(axis=1) > RETRY_ABOVE))
+        [a[hot].copy() for a in (proto.mw, proto.mf, proto.mc, proto.ma, proto.V, proto.T)]
+    print(f"  of each step, keeping the hot char particles' states for a retry ({hot.size} of {n}): "
+          f"{(time.perf_counter() - t0) / 20 * 1e3:.2f} ms")
 
 
 def tga():

@@ -23,6 +23,7 @@ from .transfer import boiling_point, film_groups
 
 EXCHANGE_SPECIES = ("O2", "CO", "CO2", "H2O", "N2", "CmHn")     # kernels' order
 ASH_SKELETAL_DENSITY = 2500.0       # kg/m3 of the ash's minerals (CaO, SiO2, K and Mg salts: 2.2-3.3 g/cm3)
+RETRY_ABOVE = 1800.0                # K: char particles hotter are kept for a retry of their step (_substeps)
 BIOT_THIN = 0.1                     # lumped below it (Incropera's criterion, L_c = d / 6): centre and surface
                                     # then within 7 % of the heating of the lumped T (test_particle.py)
 
@@ -196,8 +197,8 @@ class ConversionModel:
         particle whose step failed (a non-finite temperature, one above T_MAX, a negative mass, a
         volatile split that does not fit the species)."""
         self.par[K.T_PYR] = pyrolysis_cutoff(self.par, dt)
-        burning = np.flatnonzero((self.mc.sum(axis=1) > 0.0) & (self.T.max(axis=1) > 1000.0))   # (hot char: what
-                                                             # a retry may need; others fail as before)
+        burning = np.flatnonzero((self.mc.sum(axis=1) > 0.0) & (self.T.max(axis=1) > RETRY_ABOVE))
+                                                             # (what a retry may need; others fail as before)
         before = [a[burning].copy() for a in (self.mw, self.mf, self.mc, self.ma, self.V, self.T)]
         args = (float(dt), self.mw, self.mf, self.mc, self.ma, self.V, self.T, self.env, self.par, self.nasa6, self.out)
         if self.parallel:
