@@ -12,8 +12,8 @@ the mixture of the packets that the feed, the vibration and every restacking of 
 bring together, and the mean of their shells, shell by shell, is no particle (a burnt particle's
 outer shell is a film of ash, a fresh one's its largest shell of fuel; their mean put a cold fuel
 shell under a 2200 K char shell, whose next step ran away to 3300 K). The lumped mean of a mixture
-is one. Its cost is the thick particle's lag: on the burning DEM lab grate lumped pellets burn out
-12 % sooner than 5 to 20 shells (benchmarks/burning_grate.py shells). What differs from the DEM
+is one. Its cost is the thick particle's lag: on the burning DEM lab grate lumped pellets burn
+12 % more by 150 s than 5 to 20 shells (benchmarks/burning_grate.py shells). What differs from the DEM
 is also where heat comes from:
 - between elements (and to a grate at bed.conversion.wall_temperature, from the bottom layer):
   conduction through the packing, G = k_eff A / L between neighbouring element centres (A: the
