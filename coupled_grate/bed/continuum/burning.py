@@ -45,7 +45,7 @@ from numba import njit
 
 from ..conversion import kernels as K
 from ..conversion.model import ConversionModel, fuel_mechanism
-from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, heat_released, profile, summary_line
+from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, bed_balance, profile, summary_line
 from ..conversion.solid import SIGMA, shell_enthalpy, shell_temperature
 from .state import COUNT, ENTH, MA, MC, MF, MW, PACKING, VOL, restack, slot, slots
 
@@ -383,26 +383,11 @@ class ContinuumConversion:
         return self.bed.bed_to_gas(T_s, P.sum(axis=0) / (g.pellets.bulk_density * g.dx * g.width))
 
     def balance(self) -> dict:
-        """The bed's balances over the run, as the DEM's (dem/burning.py): mass, elements C, H, O, N
-        and energy (formation enthalpies included; the furnace and the grate in), residuals
-        relative to what came in (mass, elements) and to the heating value of the solid in."""
+        """The bed's balances over the run, all through the gas (packed.bed_balance; the bed and its
+        overbed particles in flight hold the solid)."""
         self.count_out()
-        t = self.bed.totals
-        mass, H, E = self.holdings()
-        m0, H0, E0 = self.initial
-        solid_in = m0 + t["fed_mass"]
-        mass_res = (solid_in + t["air_mass"] - mass - t["gas_mass"] - t["out_mass"]) / (solid_in + t["air_mass"])
-        energy = (H0 + t["fed_enthalpy"] + t["air_enthalpy"] + t["furnace"] + t["walls"] - H - t["gas_enthalpy"]
-                  - t["out_enthalpy"])
-        scale = self.fuel.lhv_dry * solid_in * (1.0 - self.fuel.moisture)
-        air = np.array([t[f"air_{e}"] + t[f"fed_{e}"] for e in ELEMENTS])
-        gas = np.array([t[f"gas_{e}"] + t[f"out_{e}"] for e in ELEMENTS])
-        element_res = (E0 + air - E - gas) / np.maximum(E0 + air, 1e-300)
         held = self.formation(self.Q) + self.grid.airborne() * self.formation(self.q_fresh)
-        return {"mass": mass_res, "energy": energy / max(scale, 1e-300), "elements": element_res, "solid": mass,
-                "heat_released": heat_released(t, self.initial_formation, held),
-                "fed": t["fed_mass"], "solid_out": t["out_mass"], "unburnt_out": t["out_unburnt"],
-                "gas_out": t["gas_mass"], "air_in": t["air_mass"], "furnace": t["furnace"], "walls": t["walls"]}
+        return bed_balance(self.bed.totals, self.holdings(), self.initial, self.fuel, (self.initial_formation, held))
 
     def summary(self) -> str:
         """One line for the end of a run (packed.summary_line)."""

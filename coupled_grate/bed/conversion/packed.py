@@ -69,6 +69,30 @@ def along_fronts(along, edges):
     return out
 
 
+def bed_balance(t, holdings, initial, fuel, formation) -> dict:
+    """A burning bed's balances over the run, all through the gas, from its totals `t`, what it
+    holds now and held at the start ((mass [kg], enthalpy [J], elements (4,) [kmol]) each), its
+    Fuel and its formation enthalpies (initial, held) [J]: mass (solid + fed + air in = solid + gas
+    out + solid out: ash, and what left the box or the grate), each element C, H, O, N likewise,
+    energy (formation enthalpies included, the furnace's radiation and the walls' conduction in);
+    residuals relative to what came in (mass, elements) and to the heating value of the solid in
+    (energy); with the heat released in the bed and the flows."""
+    (mass, H, E), (m0, H0, E0) = holdings, initial
+    solid_in = m0 + t["fed_mass"]
+    mass_res = (solid_in + t["air_mass"] - mass - t["gas_mass"] - t["ash_mass"] - t["out_mass"]) / (
+        solid_in + t["air_mass"])
+    energy = (H0 + t["fed_enthalpy"] + t["air_enthalpy"] + t["furnace"] + t["walls"] - H - t["gas_enthalpy"]
+              - t["ash_enthalpy"] - t["out_enthalpy"])
+    scale = fuel.lhv_dry * solid_in * (1.0 - fuel.moisture)
+    air = np.array([t[f"air_{e}"] + t[f"fed_{e}"] for e in ELEMENTS])
+    gas = np.array([t[f"gas_{e}"] + t[f"out_{e}"] for e in ELEMENTS])
+    return {"mass": mass_res, "energy": energy / max(scale, 1e-300),
+            "elements": (E0 + air - E - gas) / np.maximum(E0 + air, 1e-300), "solid": mass,
+            "heat_released": heat_released(t, *formation),
+            "fed": t["fed_mass"], "solid_out": t["out_mass"] + t["ash_mass"], "unburnt_out": t["out_unburnt"],
+            "gas_out": t["gas_mass"], "air_in": t["air_mass"], "furnace": t["furnace"], "walls": t["walls"]}
+
+
 def heat_released(totals, initial, held) -> float:
     """The heat [J] the bed's reactions released over the run: the formation enthalpy that came in
     (the initial solid's, `initial`, the fed solid's and the air's) less what is held (`held`) and

@@ -32,7 +32,7 @@ from numba import njit
 from ..conversion import kernels as K
 from ..conversion.model import ConversionModel, bed_shells, fuel_mechanism
 from ..conversion.bedheat import bed_exchange, sky_view
-from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, heat_released, profile, summary_line
+from ..conversion.packed import ELEMENTS, PackedBed, along_fronts, bed_balance, profile, summary_line
 from .walls import wall_gap, wall_row
 
 STATE = ("mw", "mf", "mc", "ma", "V", "T", "out", "released", "heat", "gas_enthalpy")
@@ -186,28 +186,10 @@ class DemConversion:
 
     # ---------------------------------------------------------------- results
     def balance(self) -> dict:
-        """The bed's balances over the run, all through the gas: mass (solid + fed + air in = solid
-        + gas out + solid out (ash, and what left the box)), each element C, H, O, N likewise, energy
-        (formation enthalpies included, the furnace's radiation and the walls' conduction in);
-        residuals relative to what came in (mass, elements) and to the fuel's heating value of
-        the solid in (energy)."""
+        """The bed's balances over the run, all through the gas (packed.bed_balance)."""
         self._sync()
-        t = self.bed.totals
-        mass, H, E = self._holdings()
-        m0, H0, E0 = self.initial
-        solid_in = m0 + t["fed_mass"]
-        mass_res = (solid_in + t["air_mass"] - mass - t["gas_mass"] - t["ash_mass"] - t["out_mass"]) / (
-            solid_in + t["air_mass"])
-        energy = (H0 + t["fed_enthalpy"] + t["air_enthalpy"] + t["furnace"] + t["walls"] - H - t["gas_enthalpy"]
-                  - t["ash_enthalpy"] - t["out_enthalpy"])
-        scale = self.fuel.lhv_dry * solid_in * (1.0 - self.fuel.moisture)
-        air = np.array([t[f"air_{e}"] + t[f"fed_{e}"] for e in ELEMENTS])
-        gas = np.array([t[f"gas_{e}"] + t[f"out_{e}"] for e in ELEMENTS])
-        element_res = (E0 + air - E - gas) / np.maximum(E0 + air, 1e-300)
-        return {"mass": mass_res, "energy": energy / max(scale, 1e-300), "elements": element_res, "solid": mass,
-                "heat_released": heat_released(t, self.initial_formation, float(self.model.formation().sum())),
-                "fed": t["fed_mass"], "solid_out": t["out_mass"] + t["ash_mass"], "unburnt_out": t["out_unburnt"],
-                "gas_out": t["gas_mass"], "air_in": t["air_mass"], "furnace": t["furnace"], "walls": t["walls"]}
+        return bed_balance(self.bed.totals, self._holdings(), self.initial, self.fuel,
+                           (self.initial_formation, float(self.model.formation().sum())))
 
     def summary(self) -> str:
         """One line for the end of a run: what came in, what the bed holds, what left (gas, ash,
