@@ -123,8 +123,7 @@ class ContinuumBed:
                 b.count_fed((self.counters[stepper.FED] - self.fed_counted) / self.m_particle)
                 self.fed_counted = float(self.counters[stepper.FED])
                 if self.step % self.convert_every == 0:
-                    self.col_mass[:] = b.step(self.convert_every * self.dt)
-                    contents = (b.Q, b.q_fresh, b.q_out)
+                    self.col_mass[:] = b.step(self.convert_every * self.dt)   # (Q changes in place)
 
     def _failure(self, status, i, j):
         t = f"t = {self.time:.6g} s"
