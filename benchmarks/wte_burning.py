@@ -28,7 +28,7 @@ def measure(name, seconds):
     built = time.perf_counter() - t0
     s = m.system
     overlap = m.max_overlap()                               # of the smaller radius of each pair
-    n0, mass0 = s.n, float(m.burning.model.mass().sum())
+    n0, mass0 = s.n, m.burning.holdings()[0]
     conv = [0.0]
     step = m.burning.step
 

@@ -62,8 +62,10 @@ def _cmd_check(args):
         if s.bed.conversion is not None:
             from .bed.conversion.model import bed_shells
             c = s.bed.conversion
-            shells = bed_shells(c, s.fuel, float(s.bed.materials()[0].diameters[0]))
+            shells = bed_shells(c, s.fuel, float(s.bed.materials()[0].diameters[0]) / c.coarse_grain)
             kind = f"{'lumped' if shells == 1 else f'{shells} shells'}, conversion dt {c.dt:g} s"
+            if c.coarse_grain != 1.0:
+                kind += f", each particle a parcel of {c.coarse_grain ** 3:.4g} of 1/{c.coarse_grain:g} its size"
             if c.mechanics == "moving":
                 from .bed.dem.materials import shortest_burning_contact_time
                 dt_burning = s.time.dt or s.bed.dt_safety * shortest_burning_contact_time(*s.bed.materials(), c)

@@ -170,6 +170,9 @@ class BedConversionSection:
     columns: int = param(1, lo=1, hi=1000, doc="gas columns (the segments of the gas leaving the bed) along x")
     gas_cell: float = param(0.02, unit="m", lo=1e-4, hi=10.0, doc="height of the gas cells")
     depth: float = param(0.0, unit="m", lo=0.0, hi=100.0, doc="thickness of the slice (0: the mean particle diameter)")
+    coarse_grain: float = param(1.0, unit="-", lo=1.0, hi=10.0,
+                                doc="DEM beds: each DEM particle is a parcel of coarse_grain^3 particles of its diameter / "
+                                    "coarse_grain, all in one state (the conversion's particles); 1: the particles themselves")
     wall_temperature: float = param(0.0, unit="K", lo=0.0, hi=3000.0,
                                     doc="walls the particles touch conduct to this temperature (0: adiabatic walls)")
     pressure: float = param(101325.0, unit="Pa", lo=1e3, hi=1e7, doc="pressure of the bed's gas")

@@ -155,7 +155,7 @@ def _dem(scene) -> Estimate:
     if bed.conversion is not None:
         from ..bed.conversion.model import bed_shells
         c = bed.conversion
-        shells = bed_shells(c, scene.fuel, sum(pi * x for pi, x in zip(p, d)))
+        shells = bed_shells(c, scene.fuel, sum(pi * x for pi, x in zip(p, d)) / c.coarse_grain)
         memory = BASE["burning"] + (DEM_BYTES_PER_PARTICLE + BURNING_BYTES_PER_PARTICLE
                                     + BURNING_BYTES_PER_SHELL * shells) * n
         settle = n * ini.settle / dt if ini.shape != "empty" else 0.0

@@ -643,7 +643,7 @@ class Scene:
         if c.model == "shells":
             yield "bed.conversion.model", ("= 'shells': the continuum bed's elements are mixtures of packets, their "
                                            "particle lumped (bed/continuum/burning.py); allowed: 'auto', 'lumped'")
-        dem_only = {"mass_floor": 0.1, "columns": 1, "gas_cell": 0.02, "depth": 0.0}   # (mechanics: it moves)
+        dem_only = {"mass_floor": 0.1, "columns": 1, "gas_cell": 0.02, "depth": 0.0, "coarse_grain": 1.0}   # (mechanics: it moves)
         for key, default in dem_only.items():
             if getattr(c, key) != default:
                 yield f"bed.conversion.{key}", ("applies to the DEM only: the continuum bed's gas cells are its "

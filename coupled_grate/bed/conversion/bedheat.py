@@ -20,6 +20,15 @@ the bed's internal exchanges sum to zero exactly.
   implicitly. A particle f_i of whose surface sees the furnace keeps that share for it in the pair
   radiation.
 
+Coarse-grained parcels (a DEM particle of radius R standing for grain^3 particles of R / grain, all
+in one state; dem/burning.py): contact conduction between parcels as between spheres of R, whose
+network conducts as the particles' does (H_c grows with R at the same overlap fraction, the
+distance it bridges too: the bed's conductivity is size-free); radiation between neighbours
+divided by grain (a bed's pore radiation conducts in proportion to its particle size, Zehner &
+Schluender's k_rad = 4 sigma T^3 d x(eps): the parcels' sphere areas over their spacing would give
+grain times the particles'); a wall's contact conductance times grain (contacts per wall area go
+with 1 / R^2, each with R: a finer bed touches a wall more closely, per area 1 / size).
+
 In time the exchanges are explicit (each particle receives a constant q over the conversion step),
 with each pair's flow G_ij (T_j - T_i) limited by the mean factor (1 - exp(-z)) / z, z = dt (G_i /
 C_i + G_j / C_j): the mean flow over the step of two bodies of capacities C relaxing through G_ij
@@ -45,16 +54,16 @@ SIGMA = 5.670374419e-8
 
 
 @njit(cache=True, inline="always")
-def _pair_conductance(i, j, gap, r, T, k, eps, sky, neighbours):
+def _pair_conductance(i, j, gap, r, T, k, eps, sky, neighbours, grain):
     """(contact, radiation) conductances [W/K] of the pair i, j a gap [m] apart: Q_ij = G (T_j - T_i),
-    the radiation's the secant sigma eps_ij A_ij (T_i + T_j)(T_i^2 + T_j^2), exact for T^4."""
+    the radiation's the secant sigma eps_ij A_ij (T_i + T_j)(T_i^2 + T_j^2) / grain, exact for T^4."""
     H = contact_conductance(r[i], r[j], k[i], k[j], -gap) if gap < 0.0 else 0.0
     R = 0.0
     if gap < min(r[i], r[j]):
         share_i = 4.0 * math.pi * r[i] * r[i] * (1.0 - sky[i]) / neighbours[i]
         share_j = 4.0 * math.pi * r[j] * r[j] * (1.0 - sky[j]) / neighbours[j]
         e_ij = 1.0 / (1.0 / eps[i] + 1.0 / eps[j] - 1.0)
-        R = SIGMA * e_ij * min(share_i, share_j) * (T[i] + T[j]) * (T[i] * T[i] + T[j] * T[j])
+        R = SIGMA * e_ij * min(share_i, share_j) * (T[i] + T[j]) * (T[i] * T[i] + T[j] * T[j]) / grain
     return H, R
 
 
@@ -65,7 +74,7 @@ def _mean_factor(z):
 
 
 @njit(cache=True)
-def bed_exchange(pi, pj, gap, wi, wgap, r, T, k, eps, sky, k_wall, T_wall, C, dt, q, q_wall):
+def bed_exchange(pi, pj, gap, wi, wgap, r, T, k, eps, sky, k_wall, T_wall, C, dt, q, q_wall, grain=1.0):
     """Add to q [W] each particle's mean heat over a step of dt [s] from its neighbours (pairs pi, pj
     a gap [m] apart, gap < 0: overlapping: contact conduction and radiation) and to q_wall from the
     walls it touches (wi, wgap: contact conduction to a wall at T_wall [K], conductivity k_wall;
@@ -73,7 +82,8 @@ def bed_exchange(pi, pj, gap, wi, wgap, r, T, k, eps, sky, k_wall, T_wall, C, dt
     conductivities [W/(m K)], C their heat capacities [J/K], eps emissivities, sky: the share of
     each surface that sees the furnace. Each pair's flow is G_ij (T_j - T_i) times the mean factor
     of z = dt (G_i / C_i + G_j / C_j) (G_i: all of i's conductances): exact for two bodies, exact
-    for a lattice's checkerboard mode, and monotone at any dt (module docstring)."""
+    for a lattice's checkerboard mode, and monotone at any dt (module docstring). grain: the
+    particles are coarse-grained parcels (module docstring), of grain times their particles' size."""
     n = r.shape[0]
     neighbours = np.zeros(n)
     for e in range(pi.shape[0]):
@@ -84,7 +94,7 @@ def bed_exchange(pi, pj, gap, wi, wgap, r, T, k, eps, sky, k_wall, T_wall, C, dt
     G = np.zeros(n)
     for e in range(pi.shape[0]):
         i, j = pi[e], pj[e]
-        H, R = _pair_conductance(i, j, gap[e], r, T, k, eps, sky, neighbours)
+        H, R = _pair_conductance(i, j, gap[e], r, T, k, eps, sky, neighbours, grain)
         G[i] += H + R
         G[j] += H + R
     Gw = np.zeros(wi.shape[0])
@@ -92,11 +102,11 @@ def bed_exchange(pi, pj, gap, wi, wgap, r, T, k, eps, sky, k_wall, T_wall, C, dt
         for e in range(wi.shape[0]):
             if wgap[e] < 0.0:
                 i = wi[e]
-                Gw[e] = contact_conductance(r[i], 1e30, k[i], k_wall, -wgap[e])
+                Gw[e] = grain * contact_conductance(r[i], 1e30, k[i], k_wall, -wgap[e])
                 G[i] += Gw[e]
     for e in range(pi.shape[0]):
         i, j = pi[e], pj[e]
-        H, R = _pair_conductance(i, j, gap[e], r, T, k, eps, sky, neighbours)
+        H, R = _pair_conductance(i, j, gap[e], r, T, k, eps, sky, neighbours, grain)
         if H + R > 0.0:
             flow = (H + R) * (T[j] - T[i]) * _mean_factor(dt * (G[i] / C[i] + G[j] / C[j]))
             q[i] += flow

@@ -21,6 +21,18 @@ conversion's, but never below `mass_floor` of the particle's initial mass: a bur
 with the floor (0.1 by default) the step stays within 1/sqrt(0.1) = 3.2 times the fresh fuel's
 (DemBed sets it so). The floor is mechanics only: what is burnt, released and balanced is the
 conversion's true mass.
+
+Coarse-graining (`coarse_grain` = g > 1; a plant-deep bed's particles would be too many to run
+until steady): each DEM particle of radius R is a parcel of g^3 particles of radius R / g (the
+conversion's), all in one state, as a continuum element is a packet of particles. The parcel's
+mass is g^3 of its particles' (the same density), its heat, gas and holdings g^3 of each
+particle's (PackedBed's weights). Of the furnace's power a surface parcel intercepts, each of its
+particles takes 1 / g^3, and a share of its surface sees the furnace that is 1 / g of the parcel's:
+the g^2 of its g^3 particles that face the sky (so the radiation temperature a particle meets is
+the uncoarsened bed's); but the layer the furnace heats is a parcel deep, g particles: that, the
+parcels' mixing (that of spheres g times larger) and the parcel's one state for its particles are
+the approximation's errors (docs/validation.md measures them against the particles themselves).
+The exchanges between parcels: bedheat.py's module docstring.
 """
 from __future__ import annotations
 
@@ -67,13 +79,16 @@ class DemConversion:
         self.system, self.section = system, section
         self.moving = section.mechanics == "moving"
         self.solution, self.fuel = fuel_mechanism(fuel, section.mechanism)
+        self.grain = section.coarse_grain
+        self.w = self.grain ** 3                             # particles per DEM particle (a parcel)
         d = 2.0 * system.r
         d_mean = float(np.mean(d)) if d.size else float(np.mean(d_fed)) if d_fed is not None else 0.0
-        self.shells = bed_shells(section, fuel, d_mean)
-        model = ConversionModel(fuel, self.solution, self.fuel, d, section.temperature, self.shells, section.pressure)
+        self.shells = bed_shells(section, fuel, d_mean / self.grain)
+        model = ConversionModel(fuel, self.solution, self.fuel, d / self.grain, section.temperature, self.shells,
+                                section.pressure)
         for name in STATE:                                  # the model's arrays travel with the particles
             system.add_field(f"conv_{name}", getattr(model, name), np.zeros(getattr(model, name).shape[1:]))
-        system.add_field("conv_m0", model.mass(), 0.0)      # the initial mass (the mechanics' floor)
+        system.add_field("conv_m0", model.mass(), 0.0)      # a particle's initial mass (the mechanics' floor)
         self.model = model
         self.depth = section.depth or (d_mean or 0.01)
         self.bed = PackedBed(model, section, box[0], box[2], box[1], box[3], self.depth)
@@ -83,44 +98,45 @@ class DemConversion:
         if self.moving:
             system.spawn, system.on_remove = self._spawn, self._leaving
         self.steps = 0
-        self.initial = self._holdings()
-        self.initial_formation = float(self.model.formation().sum())
+        self.initial = self.holdings()
+        self.initial_formation = self.w * float(self.model.formation().sum())
         self.released_before = np.zeros(6)
 
     def _mechanical_mass(self, m):
-        """The DEM's masses for the conversion's m (n,) [kg]: the floor of a moving bed below them."""
-        return np.maximum(m, self.section.mass_floor * self.system.conv_m0) if self.moving else m
+        """The DEM's masses for the conversion's particles' m (n,) [kg]: their parcels' (w m), the
+        floor of a moving bed below them."""
+        return self.w * (np.maximum(m, self.section.mass_floor * self.system.conv_m0) if self.moving else m)
 
     def _set_sizes(self, m, check_step):
-        self.system.set_sizes(0.5 * self.model.diameter(), self._mechanical_mass(m), check_step=check_step)
+        self.system.set_sizes(0.5 * self.grain * self.model.diameter(), self._mechanical_mass(m), check_step=check_step)
 
     def _spawn(self, r):
-        """The registered fields of fed particles of radii r (k,) [m]: the fresh fuel (and the
+        """The registered fields of fed DEM particles of radii r (k,) [m]: the fresh fuel (and the
         masses the DEM gives them); their holdings count as fed."""
-        model, t = self.model, self.bed.totals
-        state = model.fresh(2.0 * r, self.section.temperature)
+        model, t, w = self.model, self.bed.totals, self.w
+        state = model.fresh(2.0 * r / self.grain, self.section.temperature)
         m = model.mass(state)
-        t["fed_mass"] += float(m.sum())
-        t["fed_enthalpy"] += float(model.enthalpy(state).sum())
-        t["fed_formation"] += float(model.formation(state).sum())
+        t["fed_mass"] += w * float(m.sum())
+        t["fed_enthalpy"] += w * float(model.enthalpy(state).sum())
+        t["fed_formation"] += w * float(model.formation(state).sum())
         for e, v in zip(ELEMENTS, model.elements(state).sum(axis=0)):
-            t[f"fed_{e}"] += float(v)
+            t[f"fed_{e}"] += w * float(v)
         fields = {f"conv_{name}": value for name, value in state.items()}
-        fields.update(conv_m0=m, m=m)
+        fields.update(conv_m0=m, m=w * m)
         return fields
 
     def _leaving(self, mask):
         """Particles of `mask` about to leave the system: what they hold goes out with them."""
         self._sync()
-        m, t = self.model, self.bed.totals
+        m, t, w = self.model, self.bed.totals, self.w
         rows = {k: getattr(m, k)[mask] for k in ("mw", "mf", "mc", "ma", "T")}
-        t["out_mass"] += float(m.mass(rows).sum())
-        t["out_unburnt"] += float((rows["mw"] + rows["mf"] + rows["mc"]).sum())
-        t["out_enthalpy"] += float(m.enthalpy(rows).sum())
-        t["out_formation"] += float(m.formation(rows).sum())
+        t["out_mass"] += w * float(m.mass(rows).sum())
+        t["out_unburnt"] += w * float((rows["mw"] + rows["mf"] + rows["mc"]).sum())
+        t["out_enthalpy"] += w * float(m.enthalpy(rows).sum())
+        t["out_formation"] += w * float(m.formation(rows).sum())
         for e, v in zip(ELEMENTS, m.elements(rows).sum(axis=0)):
-            t[f"out_{e}"] += float(v)
-        self.released_before += m.released[mask].sum(axis=0)
+            t[f"out_{e}"] += w * float(v)
+        self.released_before += w * m.released[mask].sum(axis=0)
 
     def _sync(self):
         s, m = self.system, self.model
@@ -128,16 +144,16 @@ class DemConversion:
             setattr(m, name, getattr(s, f"conv_{name}"))
         m.env = np.zeros((s.n, K.N_ENV)) if m.env.shape[0] != s.n else m.env
 
-    def _holdings(self):
+    def holdings(self):
         """(mass [kg], enthalpy [J], elements (4,) [kmol]) the particles hold."""
         self._sync()
-        m = self.model
-        return float(m.mass().sum()), float(m.enthalpy().sum()), m.elements().sum(axis=0)
+        m, w = self.model, self.w
+        return w * float(m.mass().sum()), w * float(m.enthalpy().sum()), w * m.elements().sum(axis=0)
 
     def released(self):
         """kmol of each exchange species the bed's particles released over the run (O2 < 0),
         those that have left included."""
-        return self.model.released.sum(axis=0) + self.released_before
+        return self.w * self.model.released.sum(axis=0) + self.released_before
 
     def pairs(self):
         s = self.system
@@ -159,24 +175,25 @@ class DemConversion:
         sky = 0.25 * seen / s.r                              # the share of the surface seeing the furnace
         power = profile(self.bed.flux, s.x) * seen * self.depth
         col, cell = g.locate(s.x, s.y)
+        w, grain = self.w, self.grain
 
-        def exchange(T, k, C):
+        def exchange(T, k, C):                               # (a parcel's: its particles' times w)
             q, q_wall = np.zeros(m.n), np.zeros(m.n)
             bed_exchange(pairs[0], pairs[1], pairs[2], walls[0], walls[1], s.r, T, k, np.full(m.n, m.par[K.EPS]),
-                         sky, self.bed.k_wall, self.bed.T_wall, C, dt, q, q_wall)
-            return q, q_wall
-        self.bed.step(dt, col, cell, power, sky, exchange)
+                         sky, self.bed.k_wall, self.bed.T_wall, w * C, dt, q, q_wall, grain)
+            return q / w, q_wall / w
+        self.bed.step(dt, col, cell, power / w, sky / grain, exchange, None if w == 1.0 else np.full(m.n, w))
         m = self.model
         ash = (m.mw + m.mf + m.mc).sum(axis=1) == 0.0
         if ash.any() and not self.moving:                    # burnt out in a fixed bed: its ash leaves
             t = self.bed.totals
-            t["ash_mass"] += float(m.mass()[ash].sum())
-            t["ash_enthalpy"] += float(m.enthalpy()[ash].sum())
-            self.released_before += m.released[ash].sum(axis=0)
+            t["ash_mass"] += w * float(m.mass()[ash].sum())
+            t["ash_enthalpy"] += w * float(m.enthalpy()[ash].sum())
+            self.released_before += w * m.released[ash].sum(axis=0)
             s.remove(ash, check_step=False)
             self._sync()
             m = self.model
-        r_new = 0.5 * m.diameter()
+        r_new = 0.5 * grain * m.diameter()
         if np.any(np.abs(r_new - s.r) > 0.005 * s.r):       # a list rebuild when any radius moved by 0.5 %
             self._set_sizes(m.mass(), check_step=self.moving)
         else:
@@ -188,8 +205,8 @@ class DemConversion:
     def balance(self) -> dict:
         """The bed's balances over the run, all through the gas (packed.bed_balance)."""
         self._sync()
-        return bed_balance(self.bed.totals, self._holdings(), self.initial, self.fuel,
-                           (self.initial_formation, float(self.model.formation().sum())))
+        return bed_balance(self.bed.totals, self.holdings(), self.initial, self.fuel,
+                           (self.initial_formation, self.w * float(self.model.formation().sum())))
 
     def summary(self) -> str:
         """One line for the end of a run: what came in, what the bed holds, what left (gas, ash,
@@ -203,8 +220,9 @@ class DemConversion:
         burning = T_hot >= self.section.front_temperature
         b = self.balance()
         top = self.bed_to_gas()
-        return {"moisture_mass": m.mw.sum(), "organic_mass": m.mf.sum(), "char_mass": m.mc.sum(),
-                "ash_mass": m.ma.sum(), "T_max": float(T_hot.max()) if m.n else 0.0,
+        w = self.w
+        return {"moisture_mass": w * m.mw.sum(), "organic_mass": w * m.mf.sum(), "char_mass": w * m.mc.sum(),
+                "ash_mass": w * m.ma.sum(), "T_max": float(T_hot.max()) if m.n else 0.0,
                 "front_height": float(self.system.y[burning].min()) if burning.any() else -1.0,
                 "gas_T": g.T_cell.copy(), "gas_O2": g.Y_cell[:, :, self.bed.species.index("O2")].copy(),
                 "gas_mass_flux": top.mass_flux, "gas_T_out": top.T_gas, "gas_Y_out": top.Y,
@@ -225,7 +243,7 @@ class DemConversion:
         k = np.clip(np.searchsorted(edges, s.x, side="right") - 1, 0, len(edges) - 2)
         out = {}
         for name, a in (("moisture", m.mw), ("organic", m.mf), ("char", m.mc), ("ash", m.ma)):
-            out[f"along_{name}"] = np.bincount(k, a.sum(axis=1), minlength=len(edges) - 1)
+            out[f"along_{name}"] = self.w * np.bincount(k, a.sum(axis=1), minlength=len(edges) - 1)
         shell = m.mw + m.mf + m.mc + m.ma
         held = np.bincount(k, shell.sum(axis=1), minlength=len(edges) - 1)
         heat = np.bincount(k, (m.T * shell).sum(axis=1), minlength=len(edges) - 1)
@@ -245,7 +263,8 @@ class DemConversion:
         """The gas columns' cell edges [m] and the front's temperature [K], for the run file."""
         g = self.bed.gas
         return {"gas_x_edges": g.edges.copy(), "gas_y_edges": g.y_floor + g.dz * np.arange(g.nz + 1),
-                "attrs": dict(front_temperature=self.section.front_temperature, depth=self.depth)}
+                "attrs": dict(front_temperature=self.section.front_temperature, depth=self.depth,
+                              coarse_grain=self.grain)}
 
     def bed_to_gas(self):
         """The gas leaving the bed's top per gas column (coupling.exchange.BedToGas): each column's

@@ -160,7 +160,7 @@ class DemBed:
         if cv is not None:
             from .burning import DemConversion
             self.burning = DemConversion(self.system, cv, fuel, self.box, d_fed=particles.diameters)
-            self.initial_mass = float(self.burning.model.mass().sum())
+            self.initial_mass = self.burning.holdings()[0]
             if moving:
                 self.convert_every = max(1, int(round(cv.dt / self.dt)))
             else:
