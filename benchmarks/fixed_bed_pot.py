@@ -7,6 +7,7 @@ the finest setting of the same study (the front's speed and the mass burnt by th
     python benchmarks/fixed_bed_pot.py cells          # the gas cells' height: 20, 10, 5, 2.5 mm (table)
     python benchmarks/fixed_bed_pot.py air            # air 0.02 to 0.5 kg/(m2 s) (table, figure)
     python benchmarks/fixed_bed_pot.py air --quick    # a narrow, shorter pot (what tests/validation runs)
+    python benchmarks/fixed_bed_pot.py grain          # coarse-grained: parcels of 2^3 and 3^3 pellets (table)
 
 Front: the lowest particle at or above bed.conversion.front_temperature; its speed is the slope of
 a least-squares line through its height from FIT_START to the end (the ignition's transient
@@ -44,7 +45,7 @@ def pot(air=0.1, dt=0.2, every=10.0, **changes):
     while m.time < sc.time.end - 1e-9:
         m.advance(min(m.time + every, sc.time.end))
         o = m.burning.outputs()
-        rows.append((m.time, o["front_height"], float(m.burning.model.mass().sum()), o["T_max"]))
+        rows.append((m.time, o["front_height"], m.burning.holdings()[0], o["T_max"]))
     wall = time.perf_counter() - t0
     t, front, solid, T_max = (np.array(c) for c in zip(*rows))
     area = sc.bed.container.length * m.burning.depth
@@ -125,6 +126,31 @@ def cell_study():
         print(f"{h * 1e3:13.3g} {speed * 1e3:19.4f} {burn:25.4f} {(solid[0] - solid[-1]) * 1e3:20.2f} {wall:9.1f}")
 
 
+def coarse(g):
+    """fixed_bed_pot's changes for parcels of g^3 pellets (bed.conversion.coarse_grain): the same bed
+    height in a lattice of 48 / g x 42 / g parcels of g times the pellets' 6 mm, stiffness times g
+    (the same resting overlap fraction under the same bed), the slice g times deeper."""
+    return {"bed__initial__columns": 48 // g, "bed__initial__rows": 42 // g, "bed__initial__spacing": 0.00624 * g,
+            "bed__initial__origin": [0.00315 * g, 0.00315 * g], "bed__initial__jitter": 1e-4 * g,
+            "bed__particles__diameters": [0.006 * g], "bed__particle_particle__stiffness": 5000.0 * g,
+            "bed__particle_wall__stiffness": 5000.0 * g, "bed__conversion__coarse_grain": float(g)}
+
+
+def grain_study():
+    """The coarse-graining against the pellets themselves: front speed, burning rate, what burnt."""
+    grains = (1, 2, 3)
+    jobs = [(0.1, 0.2, coarse(g) if g > 1 else {}) for g in grains]
+    with ProcessPoolExecutor(2) as pool:
+        runs = list(pool.map(_one, jobs))
+    ref = rates(*(runs[0][i] for i in (2, 3, 4, 7)))
+    print(f"{'coarse_grain':>12s} {'DEM particles':>13s} {'front speed [mm/s]':>19s} {'burning rate [kg/(m2 s)]':>25s} "
+          f"{'burnt per area by 1500 s [kg/m2]':>33s} {'speed error':>12s} {'rate error':>11s} {'wall [s]':>9s}")
+    for g, (air, dt, t, front, solid, T_max, wall, area) in zip(grains, runs):
+        speed, burn = rates(t, front, solid, area)
+        print(f"{g:12d} {2016 // g ** 2:13d} {speed * 1e3:19.4f} {burn:25.4f} {(solid[0] - solid[-1]) / area:33.3f} "
+              f"{speed / ref[0] - 1:12.2e} {burn / ref[1] - 1:11.2e} {wall:9.1f}")
+
+
 def air_sweep(quick=False, figure=True):
     changes = QUICK if quick else {}
     jobs = [(air, 0.2, changes) for air in AIR]
@@ -156,4 +182,5 @@ def air_sweep(quick=False, figure=True):
 
 if __name__ == "__main__":
     what = sys.argv[1] if len(sys.argv) > 1 else "time"
-    {"time": run_time, "dt": dt_study, "cells": cell_study, "air": lambda: air_sweep("--quick" in sys.argv)}[what]()
+    {"time": run_time, "dt": dt_study, "cells": cell_study, "grain": grain_study,
+     "air": lambda: air_sweep("--quick" in sys.argv)}[what]()

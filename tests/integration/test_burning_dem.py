@@ -145,14 +145,18 @@ def test_the_fronts_along_x_are_where_the_last_moisture_organic_and_char_lie(bur
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["reverse_acting_grate_burning", "roller_grate_burning"])
 def test_plant_deep_waste_beds_settle_stiffly_and_burn_balanced(name):
-    """The WtE burning scenes: their 0.6 m beds, settled on the raised stiffness (16000 N/m), rest
-    with overlaps below 0.1 of the smaller radius of each pair (the stiffness's purpose; observed
-    0.032-0.040, bound 0.1); the first second of burning (two conversion steps of 0.5 s) closes the
-    balances of the waste (round-off; bound 1e-11) while the feeder brings the plant's rate scaled
-    to the slice (34.6 g/s)."""
+    """The WtE burning scenes: their 0.6 m beds of parcels (27 waste particles each), settled on
+    the raised stiffness (48000 N/m), rest with overlaps below 0.1 of the smaller radius of each
+    pair (the stiffness's purpose; observed 0.029-0.03, bound 0.1); the reverse-acting grate's bed,
+    over the slice's 0.1067 m, is as dense as the plant's waste, 173.2 kg/m3 (the scene's argument
+    for its depth; observed 18.5 kg per m2 of its side over 6.19 m x 0.6 m, bound 3 %); the first
+    second of burning (two conversion steps of 0.5 s) closes the balances (round-off; bound
+    1e-11) while the feeder brings the plant's rate scaled to the slice (67 g/s)."""
     m = build_bed(scene(name, time__end=1.0))
     assert m.max_overlap() < 0.1
-    assert m.feeder.rate == pytest.approx(5.03 / 173.2 * 420.0 * 0.0227 / 8.0, rel=1e-12)
+    assert m.feeder.rate == pytest.approx(5.03 * 0.1067 / 8.0, rel=1e-12)
+    if name == "reverse_acting_grate_burning":
+        assert m.burning.holdings()[0] / ((6.5 - 0.31) * 0.6 * 0.1067) == pytest.approx(173.2, rel=0.03)
     m.advance(1.0)
     assert m.burning.steps == 2
     balances_close(m, 1e-11)
