@@ -128,6 +128,28 @@ def figure(runs, path):
     return save(fig, Path(path).parent, Path(path).name)
 
 
+def maps(runs, path):
+    """Each run's particles at its last record, coloured by their hotter of surface and centre
+    temperature, with the grate where it was: where the bed burns, and where the grate mixes it."""
+    from coupled_grate.plots.common import draw_particles, new_figure, save
+    fig, axes = new_figure(len(runs), 1, figsize=(13, 3.6 * len(runs)), squeeze=False, constrained_layout=True)
+    for ax, s in zip(axes[:, 0], runs):
+        run = s["run"]
+        k = len(run.time) - 1
+        p = run.particles(k)
+        T = np.maximum(p["T_surface"], p["T_centre"])
+        coll = draw_particles(ax, run, k, p, T, "inferno", (290.0, 1500.0))
+        y = p["position"][:, 1]
+        ax.set_xlim(0.0, float(run.grid_attrs["box"][2]))
+        ax.set_ylim(max(0.0, float((y - p["radius"]).min()) - 0.6), float((y + p["radius"]).max()) + 0.2)
+        ax.set_aspect("equal")
+        ax.set_title(f"{s['name']}: t = {run.time[k]:.0f} s, {len(T)} parcels", fontsize=10)
+        ax.set_ylabel("height [m]")
+    axes[-1, 0].set_xlabel("x [m]")
+    fig.colorbar(coll, ax=axes[:, 0].tolist(), label="particle T (hotter of surface, centre) [K]", shrink=0.8)
+    return save(fig, Path(path).parent, Path(path).name.replace(".png", "_map.png"))
+
+
 def main(paths, fig=None):
     runs = [summary(p) for p in paths]
     for s in runs:
@@ -140,6 +162,7 @@ def main(paths, fig=None):
               f"% of the feed ({a['name']} / {b['name']})")
     if fig:
         print(figure(runs, fig))
+        print(maps(runs, fig))
 
 
 if __name__ == "__main__":
