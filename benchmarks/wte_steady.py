@@ -23,7 +23,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-WINDOW = 200.0                         # s: the averaging window at the end of each run
+WINDOW = 1000.0                        # s: the averaging window at the end of each run (the beds are steady by then)
 PARTS = ("moisture", "organic", "char", "ash")
 
 
@@ -35,12 +35,32 @@ def scene_of(run):
     return sc.scene.name, list(fuel_mechanism(sc.fuel, sc.bed.conversion.mechanism)[0].species_names)
 
 
+def parcel_mixing(run, t1):
+    """The mixing measures over t1..end (analysis.mixing.run_mixing) with r_V and the bins' width at
+    their defaults for the DEM particles' size (1.5 and 2 largest diameters: the parcels'), not
+    the scene's [bed.mixing], which were sized for the waste particles themselves."""
+    from coupled_grate.analysis.mixing import run_mixing
+    d_max = float(np.max(run.grid["classes"]))
+    x1, x2 = (float(v) for v in run.grid_attrs["mixing"][2:])
+    run.grid_attrs["mixing"] = np.array([1.5 * d_max, 2.0 * d_max, x1, x2])
+    return run_mixing(run, t1, None)
+
+
+def residence(run, t1):
+    """exit - birth [s] of the fed parcels (born after t = 0) that left from t1 on (/logs/outflow)."""
+    o = run.logs.get("outflow", np.zeros((0, 5)))
+    mine = (o[:, 1] > 0.0) & (o[:, 2] >= t1)
+    return o[mine, 2] - o[mine, 1]
+
+
 def summary(path):
     from coupled_grate.analysis.balance import steady_throughput_since, throughput_ratio
     from coupled_grate.output.read import read_run
     run = read_run(path)
     tk, t = run.tasks, run.time
     name, sp = scene_of(run)
+    if Path(path).stem != name:                             # (a run of the scene with changed keys)
+        name = f"{name} ({Path(path).stem})"
     last = t >= t[-1] - WINDOW
     ratio = throughput_ratio(t, tk["fed_mass"], tk["out_mass"], 100.0)
     since = steady_throughput_since(t, tk["fed_mass"], tk["out_mass"], 100.0, 0.05)
@@ -54,14 +74,14 @@ def summary(path):
     rate = lambda key: float(tk[key][-1] - tk[key][k0]) / window            # noqa: E731  (per s over the window)
     G = tk["gas_mass_flux"][last].mean(axis=0)
     Y = tk["gas_Y_out"][last].mean(axis=0)
-    p = np.sqrt(np.nanmean(tk["p"][last] ** 2, axis=0))                     # P^t per bin (Eq. 4-21 to 4-23)
-    depth = tk["class_depth"][last]
+    mx = parcel_mixing(run, t[-1] - WINDOW)
     return dict(name=name, run=run, t=t, ratio=ratio, since=since, share=share, x=np.asarray(run.grid["x"], float),
                 fronts=fronts, fed=rate("fed_mass"), out=rate("out_mass"), unburnt=rate("unburnt_out"),
                 heat=rate("heat_released"), bed=float(tk["bed_mass"][last].mean()), n=int(tk["particles"][-1]),
                 G=G, Y=Y, species=sp, T_out=tk["gas_T_out"][last].mean(axis=0),
-                xe=np.asarray(run.grid["gas_x_edges"], float), p=p, P=float(np.nanmean(p)),
-                depth=np.nanmean(depth, axis=0), balance=(float(tk["balance_mass"][-1]), float(tk["balance_energy"][-1]),
+                xe=np.asarray(run.grid["gas_x_edges"], float), p=mx["P"], P=float(np.nanmean(mx["P"])),
+                M=float(np.nanmean(mx["M"])), mx=mx, residence=residence(run, t[-1] - WINDOW), classes=np.asarray(run.grid["classes"], float),
+                balance=(float(tk["balance_mass"][-1]), float(tk["balance_energy"][-1]),
                                                           float(np.abs(tk["balance_elements"][-1]).max())),
                 T_max=float(tk["T_max"][last].max()))
 
@@ -79,6 +99,17 @@ def report(s):
     order = f["x_dried"] <= f["x_pyrolysed"] <= f["x_burnt"]
     print(f"  fronts [m]: dried {f['x_dried']:.2f}, pyrolysed {f['x_pyrolysed']:.2f}, burnt out {f['x_burnt']:.2f} "
           f"({'in the order drying, pyrolysis, char' if order else 'NOT in the order drying, pyrolysis, char'})")
+    sh, x = s["share"], s["x"]
+    full = np.flatnonzero(np.isfinite(sh[0]))
+    half = {}
+    for j, part in ((0, "moisture"), (1, "organic")):
+        below = full[sh[j, full] <= 0.5 * sh[j, full[0]]]
+        half[part] = float(x[below[0]]) if below.size else float("nan")
+    peak = float(x[full[np.nanargmax(sh[2, full])]])
+    print(f"  the zones along the grate: moisture halved by x = {half['moisture']:.2f} m, organic fuel halved by "
+          f"{half['organic']:.2f} m, char at its largest share at {peak:.2f} m"
+          + (" (drying, pyrolysis, char in that order)" if half["moisture"] <= half["organic"] <= peak else
+             " (NOT in the order drying, pyrolysis, char)"))
     print(f"  {'x [m]':>6s} " + " ".join(f"{p:>9s}" for p in PARTS))
     step = max(1, len(s["x"]) // 10)
     for k in range(0, len(s["x"]), step):
@@ -91,8 +122,12 @@ def report(s):
         for k in range(0, len(xc), max(1, len(xc) // 8)):
             print(f"  {'':>34s}{xc[k]:6.2f} {s['G'][k]:14.3f} {s['T_out'][k]:6.0f} "
                   + " ".join(f"{s['Y'][k, sp.index(n)]:6.3f}" for n in ("O2", "CO", "CO2", "H2O", "CH4") if n in sp))
-    print(f"  mixing: total mixing parameter P over the bed {s['P'] * 1e3:.2f} mm/s (mean over bins); class depths "
-          + ", ".join(f"{d:.2f}" for d in s["depth"]) + " (0 top, 1 bottom; smallest class first)")
+    print(f"  mixing: total mixing parameter P {s['P'] * 1e3:.1f} mm/s and vertical mixing M {s['M']:.3f} (means over "
+          "the bins)")
+    q = np.percentile(s["residence"], (10, 50, 90)) if len(s["residence"]) else (np.nan,) * 3
+    print(f"  residence of the fed parcels that left in the window ({len(s['residence'])}): mean "
+          f"{np.mean(s['residence']) if len(s['residence']) else np.nan:.0f} s, 10 / 50 / 90 % "
+          + " / ".join(f"{v:.0f}" for v in q) + " s")
 
 
 def figure(runs, path):
@@ -120,8 +155,11 @@ def figure(runs, path):
             b2.set_ylabel("mass fraction")
             b2.legend(fontsize=7, loc="upper right")
         m = axes[2, c]
-        m.plot(s["x"], s["p"] * 1e3, "k.-")
+        m.plot(s["x"], s["p"] * 1e3, "k.-", label="P")
         m.set_ylabel("mixing parameter P [mm/s]")
+        m2 = m.twinx()
+        m2.plot(s["x"], s["mx"]["M"], "s-", color="C4", ms=3, label="M")
+        m2.set_ylabel("vertical mixing M [-]", color="C4")
         m.set_xlabel("x along the grate [m]")
         for a in axes[:, c]:
             a.grid(True, alpha=0.3)
@@ -154,12 +192,11 @@ def main(paths, fig=None):
     runs = [summary(p) for p in paths]
     for s in runs:
         report(s)
-    if len(runs) == 2:
-        a, b = runs
-        print(f"## mixing against burnout: P {a['P'] * 1e3:.2f} / {b['P'] * 1e3:.2f} mm/s, burnt out at "
-              f"{a['fronts']['x_burnt']:.2f} / {b['fronts']['x_burnt']:.2f} m, not burnt out "
-              f"{100 * a['unburnt'] / max(a['fed'], 1e-300):.2f} / {100 * b['unburnt'] / max(b['fed'], 1e-300):.2f} "
-              f"% of the feed ({a['name']} / {b['name']})")
+    print(f"## mixing against burnout, over the last {WINDOW:.0f} s")
+    print(f"  {'run':>40s} {'bed [kg]':>8s} {'bed / feed [s]':>14s} {'parcels [s]':>11s} {'P [mm/s]':>8s} {'M':>6s} {'not burnt out [% of feed]':>25s}")
+    for p, s in zip(paths, runs):
+        print(f"  {Path(p).name:>40s} {s['bed']:8.1f} {s['bed'] / s['fed']:14.0f} {np.mean(s['residence']):11.0f} {s['P'] * 1e3:8.1f} {s['M']:6.3f} "
+              f"{100 * s['unburnt'] / max(s['fed'], 1e-300):25.1f}")
     if fig:
         print(figure(runs, fig))
         print(maps(runs, fig))
