@@ -12,6 +12,12 @@ ParaView (output/xdmf.py).
 Crash safety: records are appended to `<run>.h5.partial`; the run file itself only ever appears by
 `os.replace` of a complete copy (at each checkpoint, on failure, at the end), so a reader never sees
 half a file and a crash never leaves a corrupt one.
+
+Records are kept in memory and written in blocks (BLOCK records, or BLOCK_BYTES of them, and before
+every publish and close): one HDF5 write per dataset per block instead of per record (a record of
+the default scene's twenty small datasets cost 3 ms in h5py's per-call overhead, 4 of its 10 s).
+The run file appears only at a publish, which writes the block first, so nothing a reader sees
+changes.
 """
 from __future__ import annotations
 
@@ -26,6 +32,10 @@ from ..core.diagnostics import InputError
 from .xdmf import write_fields_xdmf, write_particles_xdmf
 
 
+BLOCK = 64                      # records kept in memory before they are written
+BLOCK_BYTES = 64 * 2 ** 20      # or this much of them
+
+
 class RunFile:
     """Append-only writer of one run's records; `publish()` makes what is written visible."""
 
@@ -33,6 +43,7 @@ class RunFile:
         """Start `path`, or (resume_time given, `path` existing) continue it after that time.
         InputError if the file cannot be written or belongs to another grid."""
         self.path = Path(path)
+        self.pending, self.pending_bytes, self.latest_logs = [], 0, None
         self.work = self.path.with_name(self.path.name + ".partial")
         self.xdmf = self.path.with_suffix(".xdmf")
         if self.path.is_dir() or not self.path.parent.is_dir():
@@ -96,62 +107,80 @@ class RunFile:
                     ds.resize(rows, axis=0)
 
     def has_records(self) -> bool:
-        return self.h5["scales/time"].shape[0] > 0
+        return self.h5["scales/time"].shape[0] > 0 or bool(self.pending)
 
     def record(self, model) -> None:
-        """Append the model's outputs at its current time (the tasks first, the time scales last, so
-        that an interrupted record is cut off by `_consistent`)."""
-        n = self.h5["scales/time"].shape[0]
-        if hasattr(model, "particles"):
-            self._record_particles(model.particles(), n)
+        """Keep the model's outputs at its current time (copies: the model goes on changing its
+        arrays) for the next block."""
+        rec = {"tasks": {name: np.array(value, dtype=float) for name, value in model.outputs().items()},
+               "particles": ({name: np.array(v) for name, v in model.particles().items()}
+                             if hasattr(model, "particles") else None),
+               "iteration": int(model.step), "time": float(model.time)}
         if hasattr(model, "logs"):
+            self.latest_logs = {name: np.array(v) for name, v in model.logs().items()}
+        self.pending.append(rec)
+        self.pending_bytes += sum(v.nbytes for v in rec["tasks"].values()) + sum(
+            v.nbytes for v in (rec["particles"] or {}).values())
+        if len(self.pending) >= BLOCK or self.pending_bytes >= BLOCK_BYTES:
+            self.flush()
+
+    def flush(self) -> None:
+        """Write the records kept so far, a block per dataset (the tasks and particles first, the
+        time scales last, so that an interrupted block is cut off by `_consistent`)."""
+        if not self.pending:
+            return
+        recs, n, k = self.pending, self.h5["scales/time"].shape[0], len(self.pending)
+        if recs[0]["particles"] is not None:
+            self._write_particles([r["particles"] for r in recs], n)
+        if self.latest_logs is not None:
             logs = self.h5.require_group("logs")
-            for name, value in model.logs().items():
+            for name, value in self.latest_logs.items():
                 if name in logs:
                     del logs[name]
                 logs[name] = value
         tasks = self.h5["tasks"]
-        for name, value in model.outputs().items():
-            value = np.asarray(value, dtype=float)
+        for name, value in recs[0]["tasks"].items():
             if name not in tasks:
                 ds = tasks.create_dataset(name, shape=(0,) + value.shape, maxshape=(None,) + value.shape,
                                           dtype="f8", chunks=(max(1, 4096 // max(1, value.size)),) + value.shape)
                 ds.dims[0].attach_scale(self.h5["scales/time"])
             ds = tasks[name]
-            ds.resize(n + 1, axis=0)
-            ds[n] = value
-        for name, value in (("iteration", model.step), ("time", model.time)):
+            ds.resize(n + k, axis=0)
+            ds[n:n + k] = np.stack([r["tasks"][name] for r in recs])
+        for name in ("iteration", "time"):
             ds = self.h5["scales"][name]
-            ds.resize(n + 1, axis=0)
-            ds[n] = value
+            ds.resize(n + k, axis=0)
+            ds[n:n + k] = np.array([r[name] for r in recs])
+        self.pending, self.pending_bytes = [], 0
 
-    def _record_particles(self, arrays: dict, n: int) -> None:
-        """Append one record's per-particle arrays to /particles (rows first, start/count last)."""
+    def _write_particles(self, records, n: int) -> None:
+        """Append the per-particle arrays of consecutive records to /particles (rows first,
+        start/count last)."""
         g = self.h5.require_group("particles")
         if "start" not in g:
             for name in ("start", "count"):
                 g.create_dataset(name, shape=(0,), maxshape=(None,), dtype="i8").dims[0].attach_scale(
                     self.h5["scales/time"])
         rows = int(g["start"][n - 1] + g["count"][n - 1]) if n else 0
-        k = 0
-        for name, value in arrays.items():
-            value = np.asarray(value)
-            k = value.shape[0]
+        counts = np.array([len(next(iter(r.values()))) if r else 0 for r in records], np.int64)
+        for name, value in records[0].items():
             if name not in g:
                 g.create_dataset(name, shape=(0,) + value.shape[1:], maxshape=(None,) + value.shape[1:],
                                  dtype=value.dtype, chunks=(4096,) + value.shape[1:])
-            g[name].resize(rows + k, axis=0)
-            g[name][rows:rows + k] = value
-        for name, value in (("start", rows), ("count", k)):
-            g[name].resize(n + 1, axis=0)
-            g[name][n] = value
+            total = int(counts.sum())
+            g[name].resize(rows + total, axis=0)
+            g[name][rows:rows + total] = np.concatenate([r[name] for r in records])
+        for name, value in (("start", rows + np.cumsum(counts) - counts), ("count", counts)):
+            g[name].resize(n + len(records), axis=0)
+            g[name][n:n + len(records)] = value
 
     def _consistent(self):
         """Cut every dataset to the records that are complete (as many as /scales/time holds)."""
         self._cut(self.h5["scales/time"].shape[0])
 
     def publish(self) -> None:
-        """Make the records written so far the run file, atomically."""
+        """Make the records so far the run file, atomically."""
+        self.flush()
         self._consistent()
         self.h5.flush()
         write_particles_xdmf(self.h5, self.path.name, self.xdmf)
@@ -164,6 +193,7 @@ class RunFile:
 
     def close(self) -> None:
         """Finish: the work file becomes the run file."""
+        self.flush()
         self._consistent()
         write_particles_xdmf(self.h5, self.path.name, self.xdmf)
         write_fields_xdmf(self.h5, self.path.name, self.xdmf)
