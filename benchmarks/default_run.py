@@ -41,14 +41,18 @@ def in_process(out, block):
     from coupled_grate.bed.continuum.model import ContinuumBed
     from coupled_grate.run import run_scene
     spent = {"advance": 0.0, "write": 0.0}
+    inside = {"advance": 0, "write": 0}
 
-    def timed(f, key):
+    def timed(f, key):                                      # the outermost call only (record calls flush)
         def g(*a, **k):
+            inside[key] += 1
             t1 = time.perf_counter()
             try:
                 return f(*a, **k)
             finally:
-                spent[key] += time.perf_counter() - t1
+                inside[key] -= 1
+                if inside[key] == 0:
+                    spent[key] += time.perf_counter() - t1
         return g
     saved = runfile.BLOCK, ContinuumBed.advance, runfile.RunFile.record, runfile.RunFile.flush
     runfile.BLOCK = block
