@@ -301,11 +301,20 @@ def integrate_cells(Yt, P, dt, h, arrays, active, eps, rtol, atol, atol_T, metho
         status[i], h[i], steps[i, 0], steps[i, 1] = st, hl, ns, nr
 
 
+RETRY_SPLITS = (4, 16)          # a failed cell is tried again over dt in this many equal sub-steps
+
+
 class StiffReactor:
     """Constant-pressure adiabatic reactors, one per cell, of a CompiledMechanism.
 
     rtol, atol: tolerances on the mass fractions (atol_T [K] on T); eps [kmol/m3]: regularisation
-    of orders below one (rates.py); method: 'rodas4' | 'rodas3' | 'ros2'."""
+    of orders below one (rates.py); method: 'rodas4' | 'rodas3' | 'ros2'; max_steps: the steps
+    (accepted and rejected) one cell may take over one interval. A cell that fails over dt (too
+    many steps, a step that collapses, a non-finite state) is integrated again from its start over
+    RETRY_SPLITS sub-steps of dt (each its own interval: a fresh first step, its own max_steps),
+    before the call stops naming it: a transient march does not stop where a shorter interval
+    passes (Westbrook-Dryer's CH4^-0.3 near the methane's depletion, where the error control can
+    stall on one long interval)."""
 
     def __init__(self, mechanism, *, rtol=1e-6, atol=1e-12, atol_T=1e-6, eps=1e-12, method="rodas4",
                  max_steps=100_000):
@@ -315,7 +324,7 @@ class StiffReactor:
         K = len(mechanism.species)
         self.active = np.append(np.flatnonzero(np.any(mechanism.nu != 0.0, axis=0)), K).astype(np.int64)
         self.rtol, self.atol, self.atol_T, self.eps, self.max_steps = rtol, atol, atol_T, eps, max_steps
-        self.steps = None
+        self.steps, self.retried = None, 0
 
     def advance(self, T, P, Y, dt, h=None):
         """(T (n,), Y (n, K)) after dt [s] of reaction at P [Pa] (scalar or (n,)); h: first steps
@@ -330,14 +339,44 @@ class StiffReactor:
         P = np.ascontiguousarray(np.broadcast_to(np.asarray(P, float), (n,)))
         self.h = np.zeros(n) if h is None else np.array(h, float)
         status, self.steps = np.zeros(n, np.int64), np.zeros((n, 2), np.int64)
+        start = Yt.copy()
         integrate_cells(Yt, P, float(dt), self.h, self.mechanism.arrays, self.active, self.eps, self.rtol, self.atol,
                         self.atol_T, self.method, self.max_steps, status, self.steps)
         failed = np.flatnonzero(status)
+        self.retried = len(failed)                          # cells that needed sub-steps in this call
+        for splits in RETRY_SPLITS if len(failed) else ():
+            failed = self._retry(start, P, float(dt), failed, splits, Yt, status)
+            if not len(failed):
+                break
         if len(failed):
             i = failed[0]
             raise RuntimeError(f"stiff reactor: {len(failed)} cell(s) failed, first cell {i} (T = {T[i]:.6g} K): "
-                               f"{FAILURES[int(status[i])]}; loosen rtol/atol or shorten dt")
+                               f"{FAILURES[int(status[i])]}, over dt = {dt:.3g} s and over {RETRY_SPLITS[-1]} "
+                               "sub-steps of it; loosen rtol/atol or shorten dt")
         return Yt[:, K].copy(), Yt[:, :K].copy()
+
+    def _retry(self, start, P, dt, cells, splits, Yt, status):
+        """Integrate `cells` again from their `start` over `splits` sub-steps of dt; write those that
+        pass into Yt (status 0, their steps added); returns the cells that failed again."""
+        y = start[cells].copy()
+        Pc = np.ascontiguousarray(P[cells])
+        st, steps, h = np.zeros(len(cells), np.int64), np.zeros((len(cells), 2), np.int64), np.zeros(len(cells))
+        alive = np.ones(len(cells), bool)
+        for _ in range(splits):
+            idx = np.flatnonzero(alive)
+            yk, hk, sk, nk = y[idx].copy(), h[idx].copy(), np.zeros(len(idx), np.int64), np.zeros((len(idx), 2), np.int64)
+            integrate_cells(yk, Pc[idx], dt / splits, hk, self.mechanism.arrays, self.active, self.eps, self.rtol,
+                            self.atol, self.atol_T, self.method, self.max_steps, sk, nk)
+            y[idx], h[idx], steps[idx] = yk, hk, steps[idx] + nk
+            st[idx] = sk
+            alive[idx[sk != 0]] = False
+            if not alive.any():
+                break
+        done = cells[alive]
+        Yt[done], status[done], self.h[done] = y[alive], 0, h[alive]
+        self.steps[cells] += steps
+        status[cells[~alive]] = st[~alive]
+        return cells[~alive]
 
 
 def _check_state(T, Y, K, species, atol):

@@ -169,11 +169,30 @@ def test_bad_states_are_refused_naming_the_cell():
 
 
 def test_a_step_the_tolerance_cannot_follow_stops_with_a_clear_message():
+    """Methane's ignition at rtol 1e-10 takes 5,165 steps over 5 ms: with 50 allowed per interval
+    it fails over dt and over its 16 sub-steps, and says so."""
     m = mechanism("westbrook_dryer")
     gas = m.gas
     Y0 = state(gas, 1400.0, "CH4:1, O2:2, N2:7.52")
-    with pytest.raises(RuntimeError, match="cell 0 .* too many steps"):
+    with pytest.raises(RuntimeError, match="cell 0 .* too many steps, over dt = 0.005 s and over 16 sub-steps"):
         StiffReactor(m, rtol=1e-10, atol=1e-16, max_steps=50).advance(np.array([1400.0]), P, Y0[None], 5e-3)
+
+
+def test_cells_that_fail_over_dt_pass_in_sub_steps_and_agree_with_cvode():
+    """Methane's ignition at rtol 1e-10 over 5 ms: over the whole interval the step collapses
+    below 1e-14 of dt at the methane's depletion (Westbrook-Dryer's CH4^-0.3, where CVODE too
+    shrinks its step to 1e-20 s), and with 2,000 steps allowed it runs out of steps; both pass in
+    sub-steps (the reactor counts the cells it retried) and end where CVODE at rtol 1e-12 does
+    (observed 5.7e-10 in T and 4.6e-10 in Y; bounds 1e-8, 5e-9)."""
+    m = mechanism("westbrook_dryer")
+    Y0 = state(m.gas, 1400.0, "CH4:1, O2:2, N2:7.52")
+    T_ref, Y_ref = reference(m.gas, 1400.0, Y0, 5e-3)
+    for max_steps, cells in ((100_000, 1), (2000, 2)):
+        reactor = StiffReactor(m, rtol=1e-10, atol=1e-16, max_steps=max_steps)
+        T, Y = reactor.advance(np.full(cells, 1400.0), P, np.tile(Y0, (cells, 1)), 5e-3)
+        assert reactor.retried == cells
+        assert np.allclose(T, T_ref[0], rtol=1e-8, atol=0.0) and np.abs(Y - Y_ref[0]).max() < 5e-9
+        assert T[0] > 3000.0                                # it ignited
 
 
 def test_a_detailed_mechanism_runs_through_cantera_and_a_global_one_compiled():
