@@ -157,6 +157,8 @@ def summary(model, out) -> str:
             + ", ".join(f"Y_{s} {v:.4g}" for s, v in exit_Y.items())
             + f"; net radiation into the bed {model.heat_to_bed() / 1e3:.3g} kW; balances: mass {b['mass_residual']:.1e}, "
             f"elements {b['element_residual']:.1e}, energy {b['energy_residual']:.1e}"
+            + (f"; the stiff reactor took {model.reactor.retried_total} cell-step(s) in sub-steps of the march's dt"
+               if getattr(model.reactor, "retried_total", 0) else "")
             + ("" if np.all(f.q_rad_in >= 0.0) else
                f"; P1's incident flux is negative on segment(s) {np.flatnonzero(f.q_rad_in < 0.0).tolist()} "
                "(its truncated intensity over a bed far hotter than the gas): "

@@ -324,7 +324,7 @@ class StiffReactor:
         K = len(mechanism.species)
         self.active = np.append(np.flatnonzero(np.any(mechanism.nu != 0.0, axis=0)), K).astype(np.int64)
         self.rtol, self.atol, self.atol_T, self.eps, self.max_steps = rtol, atol, atol_T, eps, max_steps
-        self.steps, self.retried = None, 0
+        self.steps, self.retried, self.retried_total = None, 0, 0      # cells retried: this call, all calls
 
     def advance(self, T, P, Y, dt, h=None):
         """(T (n,), Y (n, K)) after dt [s] of reaction at P [Pa] (scalar or (n,)); h: first steps
@@ -344,6 +344,7 @@ class StiffReactor:
                         self.atol_T, self.method, self.max_steps, status, self.steps)
         failed = np.flatnonzero(status)
         self.retried = len(failed)                          # cells that needed sub-steps in this call
+        self.retried_total += self.retried
         for splits in RETRY_SPLITS if len(failed) else ():
             failed = self._retry(start, P, float(dt), failed, splits, Yt, status)
             if not len(failed):
