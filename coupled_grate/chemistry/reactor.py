@@ -311,10 +311,10 @@ class StiffReactor:
     of orders below one (rates.py); method: 'rodas4' | 'rodas3' | 'ros2'; max_steps: the steps
     (accepted and rejected) one cell may take over one interval. A cell that fails over dt (too
     many steps, a step that collapses, a non-finite state) is integrated again from its start over
-    RETRY_SPLITS sub-steps of dt (each its own interval: a fresh first step, its own max_steps),
-    before the call stops naming it: a transient march does not stop where a shorter interval
-    passes (Westbrook-Dryer's CH4^-0.3 near the methane's depletion, where the error control can
-    stall on one long interval)."""
+    RETRY_SPLITS sub-steps of dt (each its own interval with its own max_steps, the first from a
+    fresh step estimate) before the call stops naming it: a transient march does not stop where a
+    shorter interval passes (Westbrook-Dryer's CH4^-0.3 near the methane's depletion, where the
+    error control can stall on one long interval)."""
 
     def __init__(self, mechanism, *, rtol=1e-6, atol=1e-12, atol_T=1e-6, eps=1e-12, method="rodas4",
                  max_steps=100_000):
