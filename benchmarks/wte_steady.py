@@ -42,8 +42,7 @@ def parcel_mixing(run, t1):
     from coupled_grate.analysis.mixing import run_mixing
     d_max = float(np.max(run.grid["classes"]))
     x1, x2 = (float(v) for v in run.grid_attrs["mixing"][2:])
-    run.grid_attrs["mixing"] = np.array([1.5 * d_max, 2.0 * d_max, x1, x2])
-    return run_mixing(run, t1, None)
+    return run_mixing(run, t1, None, (1.5 * d_max, 2.0 * d_max, x1, x2))
 
 
 def residence(run, t1):
@@ -80,7 +79,7 @@ def summary(path):
                 heat=rate("heat_released"), bed=float(tk["bed_mass"][last].mean()), n=int(tk["particles"][-1]),
                 G=G, Y=Y, species=sp, T_out=tk["gas_T_out"][last].mean(axis=0),
                 xe=np.asarray(run.grid["gas_x_edges"], float), p=mx["P"], P=float(np.nanmean(mx["P"])),
-                M=float(np.nanmean(mx["M"])), mx=mx, residence=residence(run, t[-1] - WINDOW), classes=np.asarray(run.grid["classes"], float),
+                M=float(np.nanmean(mx["M"])), mx=mx, residence=residence(run, t[-1] - WINDOW),
                 balance=(float(tk["balance_mass"][-1]), float(tk["balance_energy"][-1]),
                                                           float(np.abs(tk["balance_elements"][-1]).max())),
                 T_max=float(tk["T_max"][last].max()))

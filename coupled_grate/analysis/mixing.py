@@ -15,13 +15,14 @@ from ..bed.dem.model import mixing_outputs
 from ..core.diagnostics import InputError
 
 
-def run_mixing(run, t1=None, t2=None):
+def run_mixing(run, t1=None, t2=None, settings=None):
     """{name: array} of a DEM run over the records with t1 <= t <= t2 (default: all): per record
     p_x, p_y, p (bins x) and class_depth (classes); P_x, P_y, P (time averages), M (vertical
-    mixing), and per class the residence times' n, mean, std and histogram (common edges)."""
+    mixing), and per class the residence times' n, mean, std and histogram (common edges).
+    settings (r_V, bin width, x1, x2) [m]: the run's [bed.mixing] when None."""
     if not run.has_particles:
         raise InputError(f"{run.path}: holds no particle records (not a DEM run)")
-    settings = tuple(float(v) for v in run.grid_attrs["mixing"])
+    settings = tuple(float(v) for v in (run.grid_attrs["mixing"] if settings is None else settings))
     centres, classes = run.grid["x"], run.grid["classes"]
     t1 = run.time[0] if t1 is None else t1
     t2 = run.time[-1] if t2 is None else t2

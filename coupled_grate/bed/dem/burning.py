@@ -213,12 +213,13 @@ class DemConversion:
         fuel not burnt out: a grate too short or a feed too high for its air), the balances."""
         return summary_line(self.balance(), self.initial[0])
 
-    def outputs(self) -> dict:
+    def outputs(self, balance=None) -> dict:
+        """The burning bed's records; `balance`: its balance() if at hand."""
         self._sync()
         m, g = self.model, self.bed.gas
         T_hot = m.T.max(axis=1)
         burning = T_hot >= self.section.front_temperature
-        b = self.balance()
+        b = balance if balance is not None else self.balance()
         top = self.bed_to_gas()
         w = self.w
         return {"moisture_mass": w * m.mw.sum(), "organic_mass": w * m.mf.sum(), "char_mass": w * m.mc.sum(),

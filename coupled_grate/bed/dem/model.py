@@ -218,11 +218,12 @@ class DemBed:
         self.burning.apply(flux)
 
     # ---------------------------------------------------------------- diagnostics
-    def balance(self) -> dict:
-        """Mass balance [kg]: `residual` = initial + fed - bed - out (round-off only)."""
+    def balance(self, burning=None) -> dict:
+        """Mass balance [kg]: `residual` = initial + fed - bed - out (round-off only); `burning`: the
+        burning bed's balance() if at hand."""
         s = self.system
         if self.burning is not None:                          # the conversion's masses (not the mechanics' floor)
-            b = self.burning.balance()
+            b = burning if burning is not None else self.burning.balance()
             fed, bed = b["fed"], b["solid"]
             out = b["solid_out"] + float((self.burning.released() * self.burning.model.W6).sum())   # and as gas
         else:
@@ -265,7 +266,8 @@ class DemBed:
         """The fixed-size records of each output time (`/tasks/<name>`); the particles go to
         /particles (`particles()`)."""
         s = self.system
-        b = self.balance()
+        burning = self.burning.balance() if self.burning is not None else None
+        b = self.balance(burning)
         contacts = self.contacts()
         out = {"bed_mass": b["bed"], "fed_mass": b["fed"], "out_mass": b["out"], "particles": s.n,
                "kinetic_energy": s.kinetic_energy(), "max_overlap": self.max_overlap(contacts),
@@ -275,7 +277,7 @@ class DemBed:
         centres = 0.5 * (self.edges[1:] + self.edges[:-1])
         out.update(mixing_outputs(s.x, s.y, s.vx, s.vy, s.r, centres, self.spec.diameters, self.mixing))
         if self.burning is not None:
-            out.update(self.burning.outputs())
+            out.update(self.burning.outputs(burning))
             out.update(self.burning.along(self.edges))
         return out
 
