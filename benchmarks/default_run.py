@@ -1,5 +1,6 @@
-"""`coupled-grate run` on the default scene, end to end: where its wall time goes, and the run
-file's records written in blocks against one record at a time (the old path) in the same sitting.
+"""`coupled-grate run` on the bed default scene (sousa_continuous, the default until the coupled lab
+rig took its place), end to end: where its wall time goes, and the run file's records written in
+blocks against one record at a time (the old path) in the same sitting.
 
     python benchmarks/default_run.py
 
@@ -20,11 +21,12 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+SCENE = "sousa_continuous"
 
 
 def cli_wall(out):
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "coupled_grate.cli", "run", "--quiet", "--out", str(out)], check=True,
+    subprocess.run([sys.executable, "-m", "coupled_grate.cli", "run", SCENE, "--quiet", "--out", str(out)], check=True,
                    stdout=subprocess.DEVNULL)
     return time.perf_counter() - t0
 
@@ -61,7 +63,7 @@ def in_process(out, block):
     runfile.RunFile.flush = timed(saved[3], "write")
     try:
         t0 = time.perf_counter()
-        run_scene(out=out, progress=False)
+        run_scene(SCENE, out=out, progress=False)
         return time.perf_counter() - t0, spent["advance"], spent["write"]
     finally:
         runfile.BLOCK, ContinuumBed.advance, runfile.RunFile.record, runfile.RunFile.flush = saved
@@ -75,7 +77,6 @@ def same_records(a, b):
 
 
 def main():
-    from coupled_grate.run import DEFAULT_SCENE
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         cli_wall(tmp / "warm.h5")
@@ -85,7 +86,7 @@ def main():
         old = in_process(tmp / "one.h5", 1)
         new = in_process(tmp / "block.h5", 64)
         same = same_records(tmp / "one.h5", tmp / "block.h5") and same_records(tmp / "one.h5", tmp / "cli.h5")
-    print(f"default scene {DEFAULT_SCENE}: `coupled-grate run` end to end (second run, subprocess) {cli:.2f} s; "
+    print(f"scene {SCENE}: `coupled-grate run` end to end (second run, subprocess) {cli:.2f} s; "
           f"importing the command line {imp:.2f} s")
     print(f"{'in one process':>22s} {'wall [s]':>9s} {'stepping [s]':>13s} {'writing records [s]':>20s}")
     for label, (wall, step, write) in (("one record at a time", old), ("blocks of 64", new)):

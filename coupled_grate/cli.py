@@ -46,9 +46,15 @@ def _cmd_check(args):
         f = s.freeboard.furnace
         shape = (f"an outline of {len(f.outline) + 2} corners in {verified.freeboard.grid.n_cells} triangles "
                  f"of {f.cell_size} m" if f.outline else f"{f.length} x {f.height} m in {f.nx} x {f.ny} cells")
-        what = (f"freeboard {shape}, {len(s.freeboard.segments)} bed segments, {len(s.freeboard.nozzles)} nozzles, "
+        gas = (f"{len(s.freeboard.segments)} bed segments" if s.coupling is None else
+               f"the {s.bed.model} bed's gas ({s.fuel.name}) on "
+               + (f"{s.coupling.segments} exchange segments" if s.coupling.segments else "the bed's columns"))
+        what = (f"freeboard {shape}, {gas}, {len(s.freeboard.nozzles)} nozzles, "
                 f"mechanism {s.freeboard.gas.mechanism} ({len(verified.freeboard.species)} species), "
-                f"radiation {s.freeboard.radiation.method}, steady state (at most {s.freeboard.march.max_steps} steps)")
+                f"radiation {s.freeboard.radiation.method}, steady state (at most {s.freeboard.march.max_steps} steps"
+                + (")" if s.coupling is None else
+                   f" per solve) every {s.coupling.interval:g} s ({s.coupling.scheme}) from {s.coupling.ignition:g} "
+                   f"to {s.time.end:g} s"))
     elif s.particle is not None:
         p = s.particle
         what = (f"a {p.diameter * 1e3:g} mm particle of {s.fuel.name} ({p.model} temperature model) in gas at "

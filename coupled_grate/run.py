@@ -11,17 +11,17 @@ from .core.diagnostics import InputError, NumericalFailure, SceneValueError
 from .core.interrupt import StopOnSignal
 from .output.checkpoint import Checkpointer, load_checkpoint
 from .output.runfile import RunFile
-from .scene.build import build_bed, build_freeboard, build_simulation
+from .scene.build import build_bed, build_coupled, build_freeboard, build_simulation
 from .scene.load import SceneError, load_scene_text, resolve_scene
 from .scene.verify import verify
 
-DEFAULT_SCENE = "sousa_continuous"
+DEFAULT_SCENE = "lab_pellet_grate_coupled"
 
 
 def _progress_bar(total, initial, name, enabled):
     from tqdm import tqdm
     fmt = ("{desc}: {percentage:3.0f}%|{bar}| t = {n:.1f} / {total:.1f} s simulated "
-           "[{elapsed} < {remaining}, {rate_fmt}]")
+           "[{elapsed} < {remaining}, {rate_fmt}{postfix}]")
     return tqdm(total=total, initial=initial, desc=name, unit="s", bar_format=fmt,
                 disable=not enabled, dynamic_ncols=True)
 
@@ -50,34 +50,63 @@ def run_scene(scene_arg=None, *, out=None, restart=None, progress=True, command=
     scene = loaded.scene
     out = Path(out or f"{scene.scene.name}.h5")
     with StopOnSignal("stopping at the end of the current record (signal again to stop at once)") as signals:
+        if scene.coupling is not None:
+            return _run_coupled(loaded, verified.freeboard, state, restart, out, signals, progress=progress,
+                                command=command)
         if scene.freeboard is not None:
             return run_freeboard(loaded, out, verified.freeboard, signals, progress=progress, command=command,
                                  state=state, restart=restart)
-        return _run_bed(loaded, state, restart, out, signals, progress=progress, command=command)
+        return _run_bed(loaded, build_bed(scene), state, restart, out, signals, progress=progress, command=command)
 
 
-def _run_bed(loaded, state, restart, out, signals, *, progress, command) -> int:
-    """The bed scene's time loop (from the checkpoint `state` of file `restart`, if given)."""
+def _run_coupled(loaded, inputs, state, restart, out, signals, *, progress, command) -> int:
+    """A coupled scene: the CoupledModel run by the same time loop as a bed, which stops early
+    when the exchange is steady (coupling.steady_window)."""
+    from .coupling.transport import FileTransport, MemoryTransport
     scene = loaded.scene
-    model = build_bed(scene)
+    c = scene.coupling
+    transport = MemoryTransport()
+    if c.transport == "files":
+        transport = FileTransport(c.folder or out.with_name(out.stem + ".exchange"))
+    bars = []                                   # the time loop's progress bar, once it exists
+
+    def solved(m):                              # each freeboard solve: the exchange's state on the bar
+        if bars:
+            worst = max(m.residual, key=lambda k: m.residual[k]) if m.coupled and m.history else None
+            bars[0].set_postfix_str(f"freeboard solve {m.exchanges} ({m.freeboard.step - m.freeboard.solve_from} steps)"
+                                    + (f", largest change {worst} {m.residual[worst]:.2g}" if worst else ""))
+    try:
+        model = build_coupled(scene, inputs, transport=transport, solved=solved)
+    except SceneValueError as e:
+        raise SceneError(loaded.path, e.key, e.message) from None
+    return _run_bed(loaded, model, state, restart, out, signals, progress=progress, command=command,
+                    finished=lambda m: m.steady, bar_made=bars.append)
+
+
+def _run_bed(loaded, model, state, restart, out, signals, *, progress, command, finished=None, bar_made=None) -> int:
+    """A bed's (or a coupled model's) time loop, from the checkpoint `state` of file `restart` if
+    given; bar_made(bar): told of the progress bar (a coupled run writes its exchange on it)."""
+    scene = loaded.scene
     if state is not None:
         try:
             model.restore(state)
         except (ValueError, KeyError) as e:
             raise InputError(f"{restart}: checkpoint does not fit scene {loaded.path}: {e}") from None
     attrs = dict(scene=loaded.text, scene_path=loaded.path, version=__version__, command=command)
-    writer = RunFile(out, grid=model.grid(), attrs=attrs,
+    writer = RunFile(out, grid=model.grid_description(), attrs=attrs,
                      resume_time=model.time if state is not None else None)
     checkpointer = Checkpointer(out.with_name(out.stem + ".checkpoint.h5"), loaded.text, loaded.path)
     if state is not None:
         checkpointer.last_path, checkpointer.last_time = Path(restart), model.time
     bar = _progress_bar(scene.time.end, model.time, scene.scene.name, progress)
+    if bar_made is not None:
+        bar_made(bar)
 
     def advanced(dt):                  # a step count times dt may pass time.end by round-off: no more than the end
         bar.update(max(0.0, min(dt, bar.total - bar.n)))
 
     sim = build_simulation(scene, model, writer=writer, checkpointer=checkpointer, progress=advanced,
-                           stop_requested=lambda: signals.requested)
+                           stop_requested=lambda: signals.requested, finished=finished)
     try:
         sim.run()
     except NumericalFailure as e:
@@ -92,6 +121,9 @@ def _run_bed(loaded, state, restart, out, signals, *, progress, command) -> int:
               f"checkpoint {checkpointer.path}; continue with: coupled-grate run --restart {checkpointer.path} "
               f"--out {out}", file=sys.stderr)
         return signals.exit_code
+    if model.name == "coupled":
+        print(coupled_summary(model, out, model.steady) + f"\n  checkpoint {checkpointer.path}")
+        return 0
     if hasattr(model, "summary"):
         print(f"{out}: {model.summary()}; checkpoint {checkpointer.path}")
         return 0
@@ -232,4 +264,37 @@ def summary(model, out) -> str:
                  f"{b['energy_residual']:.1e}"
                  + (f"; the stiff reactor took {model.reactor.retried_total} cell-step(s) in sub-steps of the march's dt"
                     if getattr(model.reactor, "retried_total", 0) else ""))
+    return "\n".join(lines)
+
+
+def coupled_summary(model, out, steady) -> str:
+    """A coupled run's end: how it ended, the bed's line, the freeboard's summary, the last
+    exchange's residuals and the coupled system's balances."""
+    from .coupling.loop import RESIDUALS
+    from .coupling.stoichiometry import furnace_air_ratio
+    ended = (f"steady after {model.step} intervals (the exchange's {model.steady_window}-interval means changed "
+             f"{model.steady_change:.2g} < {model.steady_tolerance:g})" if steady else
+             f"t = {model.time:g} s, {model.step} intervals" + (
+                 f", not steady (last change of the {model.steady_window}-interval means {model.steady_change:.2g}, "
+                 f"steady below {model.steady_tolerance:g})" if model.steady_window else ""))
+    lines = [f"{out}: coupled ({model.scheme}, interval {model.dt:g} s, {model.exchanges} freeboard solves): {ended}",
+             f"  bed: {model.bed.burning.summary()}"]
+    if not model.coupled:
+        return "\n".join(lines + ["  the coupling never started (coupling.ignition beyond the run)"])
+    lines += ["  furnace: " + summary(model.freeboard, "last solve").split(": ", 1)[1]]
+    air, ex = furnace_air_ratio(model.freeboard), model.freeboard.exit_state()
+    lines.append(f"  air: what enters the furnace (the bed's gas and the nozzles' air) has an air ratio of "
+                 f"{air['lambda']:.3f} by its elements; burnt out it would leave {100 * air['X_O2_dry']:.2f} % O2 (dry): "
+                 f"the exit holds {100 * ex['X_dry'].get('O2', 0.0):.2f} %, the exit burnt out "
+                 f"{100 * air['exit_X_O2_dry']:.2f} %")
+    lines.append("  last exchange's changes: " + ", ".join(f"{k} {model.residual[k]:.2g}" for k in RESIDUALS)
+                 + f" ({model.iterations} iteration(s))")
+    windows = [None] + ([model.steady_window] if model.steady_window and len(model.ledger) > model.steady_window else [])
+    for window in windows:
+        b = model.coupled_balance(window)
+        lines.append(f"  coupled system's balances over {'the last ' if window else ''}{b['time']:g} s: mass "
+                     f"{b['mass']:.1e}, energy {b['energy']:.1e} of the heating value fed, elements "
+                     f"{max(abs(v) for v in b['elements'].values()):.1e}; between the two sides: the bed's gas less "
+                     f"the furnace's {b['gas']:.1e} (mass), {b['gas_enthalpy']:.1e} (enthalpy), the radiation the bed "
+                     f"absorbed less the furnace sent {b['radiation']:.1e} of the heating value")
     return "\n".join(lines)

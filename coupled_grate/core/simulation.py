@@ -14,10 +14,13 @@ class Simulation:
     """Advance `model` to `end` [s], recording every `output_interval` and checkpointing every
     `checkpoint_interval` (both in s, rounded to whole steps). `stop_requested`: a callable polled
     after each record or checkpoint; when it says True the run checkpoints, publishes its records
-    and returns early (`stopped`), so that a restart continues bit for bit."""
+    and returns early (`stopped`), so that a restart continues bit for bit. `finished(model)`: a
+    stop criterion besides the end time (a coupled run's steady state), tested after each advance;
+    when True the run records, checkpoints and ends (`finished_early`). `callbacks`: (interval [s],
+    callable(model)) pairs, each called every interval (rounded to whole steps) after the writer."""
 
     def __init__(self, model, *, end, output_interval, checkpoint_interval, writer=None,
-                 checkpointer=None, progress=None, stop_requested=None):
+                 checkpointer=None, progress=None, stop_requested=None, finished=None, callbacks=()):
         if not math.isfinite(end) or end <= 0.0:
             raise ValueError("a simulation needs a finite end time > 0 (its stop criterion)")
         self.model = model
@@ -26,8 +29,9 @@ class Simulation:
         self.out_every = max(1, int(round(output_interval / dt)))
         self.chk_every = max(1, int(round(checkpoint_interval / dt)))
         self.writer, self.checkpointer, self.progress = writer, checkpointer, progress
-        self.stop_requested = stop_requested
-        self.stopped = False
+        self.stop_requested, self.finished = stop_requested, finished
+        self.callbacks = [(max(1, int(round(every / dt))), fn) for every, fn in callbacks]
+        self.stopped = self.finished_early = False
 
     def _next(self, step, every):
         return (step // every + 1) * every
@@ -38,20 +42,27 @@ class Simulation:
         if self.writer is not None and not self.writer.has_records():
             self.writer.record(m)
         while m.step < self.end_step:
-            target = min(self._next(m.step, self.out_every), self._next(m.step, self.chk_every),
-                         self.end_step)
+            target = min([self._next(m.step, self.out_every), self._next(m.step, self.chk_every), self.end_step]
+                         + [self._next(m.step, every) for every, _ in self.callbacks])
             before = m.time
             m.advance(target * m.dt)
             check_balance(m.balance())
-            if self.writer is not None and (m.step % self.out_every == 0 or m.step == self.end_step):
+            done = self.finished is not None and self.finished(m) and m.step < self.end_step
+            if self.writer is not None and (m.step % self.out_every == 0 or m.step == self.end_step or done):
                 self.writer.record(m)
-            stop = self.stop_requested is not None and self.stop_requested() and m.step < self.end_step
+            for every, fn in self.callbacks:
+                if m.step % every == 0:
+                    fn(m)
+            stop = (self.stop_requested is not None and self.stop_requested() and m.step < self.end_step) or done
             if self.checkpointer is not None and (m.step % self.chk_every == 0 or m.step == self.end_step or stop):
                 self.checkpointer.save(m)
                 if self.writer is not None:
                     self.writer.publish()
             if self.progress is not None:
                 self.progress(m.time - before)
+            if done:
+                self.finished_early = True
+                break
             if stop:
                 self.stopped = True
                 break

@@ -2,7 +2,7 @@
 
 BedToGas: the gas leaving the bed surface per segment; GasToBed: what the freeboard returns.
 Both validate their shapes and values on construction, so a bad profile is refused where it is
-made, with the field named. (Files and the exchange loop arrive with the coupling issue.)
+made, with the field named. They travel by coupling/transport.py; the loop is coupling/loop.py.
 """
 from __future__ import annotations
 

@@ -24,15 +24,17 @@ from .mesh import FurnaceMesh, OutlineMesh
 class FreeboardInputs:
     """furnace, segments, outlet, nozzles, gas, radiation: the scene's sections. Attributes: grid
     (FurnaceMesh or OutlineMesh), solution (Cantera), mech (CompiledMechanism), species, bed
-    (BedToGas of the segments), outlet_faces, nozzles [(faces, mass flux per face [kg/(m2 s)], Y
+    (BedToGas of the segments; None without: a coupled scene's bed gives it), outlet_faces, nozzles [(faces, mass flux per face [kg/(m2 s)], Y
     (K,), T [K])], samples (FlowSamples of an imported flow, or None), backflow ('outflow', or
     (Y (K,), T [K]) of the gas re-entering through the outlet)."""
 
-    def __init__(self, *, furnace, segments, outlet, nozzles, gas, radiation):
+    def __init__(self, *, furnace, segments, outlet, nozzles, gas, radiation, fuel=None):
+        """fuel: a coupled scene's [fuel] section, whose volatile CmHn (composition, heating value)
+        the freeboard's mechanism takes, as the bed's does, so that both carry one gas."""
         self.P = furnace.pressure
-        self.solution, self.mech = mechanism(gas, radiation)
+        self.solution, self.mech = mechanism(gas, radiation, fuel)
         self.species = list(self.solution.species_names)
-        self.bed = bed_gas_of(segments, self.solution)
+        self.bed = bed_gas_of(segments, self.solution) if segments else None     # (coupled: the bed's gas)
         self.samples = None
         if gas.flow == "imported":
             from .flow import read_flow_file
@@ -70,16 +72,23 @@ class FreeboardInputs:
         return faces, rate * share / g.area[faces], self.solution.Y.copy(), float(n.T)
 
 
-def mechanism(gas, radiation):
-    """(Cantera Solution, CompiledMechanism) of freeboard.gas.mechanism; SceneValueError if it
+def mechanism(gas, radiation, fuel=None):
+    """(Cantera Solution, CompiledMechanism) of freeboard.gas.mechanism (with the CmHn of `fuel`,
+    a [fuel] section, if given: bed/conversion/model.fuel_mechanism); SceneValueError if it
     cannot be read, is not made of global reactions, or lacks the species radiation needs."""
     from ..chemistry.gas import MechanismError, solution
     from ..chemistry.rates import CompiledMechanism, UnsupportedMechanism
     key = "freeboard.gas.mechanism"
     try:
-        sol = solution(gas.mechanism)
+        if fuel is None:
+            sol = solution(gas.mechanism)
+        else:
+            from ..bed.conversion.model import fuel_mechanism
+            sol = fuel_mechanism(fuel, gas.mechanism)[0]
     except MechanismError as e:
         raise SceneValueError(key, str(e)) from None
+    except ValueError as e:
+        raise SceneValueError("fuel", str(e)) from None
     try:
         mech = CompiledMechanism(sol)
     except UnsupportedMechanism as e:

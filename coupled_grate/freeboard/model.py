@@ -39,11 +39,12 @@ class FreeboardModel:
     name = "freeboard"
 
     def __init__(self, *, furnace, segments, walls, outlet, nozzles, gas, radiation, march, inputs=None,
-                 flow_progress=None):
+                 flow_progress=None, bed_gas=None):
         """The scene's sections; SceneValueError (key, message) for a value the mechanism or the
         mesh cannot take (inputs.py: the same checks as `coupled-grate check`, whose
         FreeboardInputs of these sections `inputs` may pass on). flow_progress(iteration, change):
-        called by the flow solver (navier_stokes) after each iteration."""
+        called by the flow solver (navier_stokes) after each iteration. bed_gas: the BedToGas to
+        start from in place of the segments' (a coupled scene's bed's)."""
         from ..chemistry.properties import Transport
         from ..chemistry.reactor import StiffReactor
         if inputs is None:
@@ -73,7 +74,9 @@ class FreeboardModel:
         self.residual = np.inf
         self.flow_change = np.inf            # the last re-projection's change (imported velocities, SIMPLE)
         self.flow_seconds, self.flow_iterations = 0.0, 0     # wall time and iterations in SIMPLE so far
-        self.bed = inputs.bed
+        self.bed = bed_gas if bed_gas is not None else inputs.bed
+        if self.bed is None:
+            raise ValueError("a freeboard needs the bed's gas: [[freeboard.segments]] or, coupled, the bed's")
         self._solver = None
         self.G = np.zeros(self.grid.n_cells)
         self.kappa = np.zeros(self.grid.n_cells)
@@ -125,6 +128,7 @@ class FreeboardModel:
             raise ValueError(f"bed gas segments span {bed.x_edges[0]:g}..{bed.x_edges[-1]:g} m, the furnace "
                              f"0..{self.grid.length:g} m")
         self.bed = bed
+        self.solve_from = self.step          # march.max_steps count from the last change of the bed's gas
         m, Y, T = self._inflow()
         outlet = self.grid.face_mask(self.outlet_faces)
         self._inflow_state = (m, Y, T, outlet)
@@ -379,7 +383,8 @@ class FreeboardModel:
         (steps, residual). Imported velocities: after each march the fluxes are projected again
         from the gas's density and the march goes on, until no face flux changes by more than
         flow_tolerance of the largest (`flow_change`). `stop_requested()` True ends the march
-        early. RuntimeError if march.max_steps (all marches together) do not reach it."""
+        early. RuntimeError if march.max_steps (all marches since the bed's gas was last applied,
+        restarts included) do not reach it."""
         def report(k, residual):
             self.step += 1
             self.time += self.dt
@@ -388,7 +393,7 @@ class FreeboardModel:
                 progress(k, residual)
         first = self.step
         while True:
-            left = self.march.max_steps - self.step                 # all marches together, restarts included
+            left = self.march.max_steps - (self.step - self.solve_from)
             if left <= 0:
                 raise RuntimeError(f"freeboard gas: the imported flow's fluxes still change by {self.flow_change:.3g} "
                                    f"of the largest (flow_tolerance {self.flow_tolerance:g}) after {self.step} steps: "
@@ -420,7 +425,7 @@ class FreeboardModel:
         velocities the face density the flow was projected with."""
         g = self.gas
         out = {"Y": g.Y, "h": g.h, "T": g.T, "chemistry_steps": g._chemistry_steps,
-               "counters": np.array([self.time, self.step, self.residual, self.flow_change], float)}
+               "counters": np.array([self.time, self.step, self.residual, self.flow_change, self.solve_from], float)}
         if self.flow_model == "imported" and self.follows_density:
             out["rho_face"] = self._rho_face
         if self.flow_model == "navier_stokes":
@@ -440,8 +445,10 @@ class FreeboardModel:
                              f"{g.Y.shape}")
         g.Y, g.h, g.T = (np.ascontiguousarray(st[k], float) for k in ("Y", "h", "T"))
         g._chemistry_steps = np.array(st["chemistry_steps"], float)
-        time, step, self.residual, self.flow_change = (float(v) for v in st["counters"])
-        self.time, self.step = time, int(step)
+        if len(st["counters"]) != 5:
+            raise ValueError("the checkpoint's freeboard counters were written by another version: start afresh")
+        time, step, self.residual, self.flow_change, solve_from = (float(v) for v in st["counters"])
+        self.time, self.step, self.solve_from = time, int(step), int(solve_from)
         m, Y, T, outlet = self._inflow_state
         if self.flow_model == "imported" and self.follows_density:
             if "rho_face" not in st:

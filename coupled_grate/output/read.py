@@ -9,9 +9,18 @@ import numpy as np
 from ..core.diagnostics import InputError
 
 
+def _arrays(group) -> dict:
+    """{path: array} of every dataset under `group` (a coupled run's "bed/T", "freeboard/T")."""
+    out = {}
+    group.visititems(lambda name, obj: out.update({name: obj[()]}) if isinstance(obj, h5py.Dataset) else None)
+    return out
+
+
 @dataclass
 class Run:
-    """A run file in memory: `time` [s], `iteration`, `tasks[name]` (time first), `grid`, `attrs`."""
+    """A run file in memory: `time` [s], `iteration`, `tasks[name]` (time first; a coupled run's
+    parts as "bed/<name>", "freeboard/<name>", "exchange/<name>", "coupling/<name>"), `grid`
+    (likewise "bed/x"...), `grid_attrs` (a part's as "bed/<attr>"), `attrs`."""
     path: str
     time: np.ndarray
     iteration: np.ndarray
@@ -25,6 +34,13 @@ class Run:
     def at(self, name: str, t: float):
         """The record of task `name` nearest to time t."""
         return self.tasks[name][int(np.argmin(np.abs(self.time - t)))]
+
+    def part(self, name: str) -> "Run":
+        """A coupled run's part ("bed", "freeboard") as a run of its own: its tasks, grid and grid
+        attributes without the prefix; the times, attributes and particles shared."""
+        cut = lambda d: {k[len(name) + 1:]: v for k, v in d.items() if k.startswith(name + "/")}   # noqa: E731
+        return Run(self.path, self.time, self.iteration, cut(self.tasks), cut(self.grid), cut(self.grid_attrs),
+                   self.attrs, self.particle_counts, self.logs)
 
     @property
     def has_particles(self) -> bool:
@@ -47,9 +63,10 @@ def read_run(path) -> Run:
                 raise InputError(f"{path}: not a coupled_grate run file (no /scales or /tasks)")
             counts = f["particles/count"][:] if "particles" in f else None
             logs = {k: v[:] for k, v in f["logs"].items()} if "logs" in f else {}
-            return Run(str(path), f["scales/time"][:], f["scales/iteration"][:],
-                       {k: v[:] for k, v in f["tasks"].items()},
-                       {k: v[:] for k, v in f["grid"].items()}, dict(f["grid"].attrs), dict(f.attrs),
-                       counts, logs)
+            grid_attrs = dict(f["grid"].attrs)
+            f["grid"].visititems(lambda name, obj: grid_attrs.update(
+                {f"{name}/{a}": v for a, v in obj.attrs.items()}) if isinstance(obj, h5py.Group) else None)
+            return Run(str(path), f["scales/time"][:], f["scales/iteration"][:], _arrays(f["tasks"]),
+                       _arrays(f["grid"]), grid_attrs, dict(f.attrs), counts, logs)
     except OSError as e:
         raise InputError(f"{path}: cannot read the run file: {e}") from None

@@ -68,21 +68,18 @@ class RunFile:
             raise InputError(f"{self.path}: cannot continue this run file: {e}") from None
 
     def _check_grid(self, grid):
-        old = self.h5["grid/x"][:]
-        if old.shape != grid["x"].shape or not np.array_equal(old, grid["x"]):
-            raise InputError(f"{self.path}: the run file holds another grid ({old.size} columns, the "
-                             f"scene has {grid['x'].size}); choose another --out")
+        for name, new in _leaves(grid):
+            if name.split("/")[-1] != "x":
+                continue
+            old = self.h5[f"grid/{name}"][:] if f"grid/{name}" in self.h5 else np.zeros(0)
+            if old.shape != new.shape or not np.array_equal(old, new):
+                raise InputError(f"{self.path}: the run file holds another grid ({old.size} columns in grid/{name}, "
+                                 f"the scene has {new.size}); choose another --out")
 
     def _start(self, grid, attrs):
         for k, v in attrs.items():
             self.h5.attrs[k] = v
-        g = self.h5.create_group("grid")
-        for k, v in grid.items():
-            if k == "attrs":
-                for a, b in v.items():
-                    g.attrs[a] = b
-            else:
-                g[k] = v
+        _write_group(self.h5.create_group("grid"), grid)
         s = self.h5.create_group("scales")
         for name, dtype in (("time", "f8"), ("iteration", "i8")):
             s.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dtype)
@@ -94,7 +91,7 @@ class RunFile:
 
     def _cut(self, n):
         """Keep the first n records of every dataset (and of the particles their rows)."""
-        for ds in list(self.h5["scales"].values()) + list(self.h5["tasks"].values()):
+        for ds in list(self.h5["scales"].values()) + datasets(self.h5["tasks"]):
             if ds.shape[0] > n:
                 ds.resize(n, axis=0)
         if "particles" in self.h5:
@@ -199,3 +196,34 @@ class RunFile:
         write_fields_xdmf(self.h5, self.path.name, self.xdmf)
         self.h5.close()
         os.replace(self.work, self.path)
+
+
+def _write_group(group, content: dict) -> None:
+    """A grid description into `group`: arrays as datasets, "attrs" as attributes, dicts as
+    sub-groups (a coupled run's /grid/bed, /grid/freeboard)."""
+    for k, v in content.items():
+        if k == "attrs":
+            for a, b in v.items():
+                group.attrs[a] = b
+        elif isinstance(v, dict):
+            _write_group(group.create_group(k), v)
+        else:
+            group[k] = v
+
+
+def _leaves(content: dict, prefix=""):
+    """(path, array) of every array in a nested grid description."""
+    for k, v in content.items():
+        if k == "attrs":
+            continue
+        if isinstance(v, dict):
+            yield from _leaves(v, f"{prefix}{k}/")
+        else:
+            yield f"{prefix}{k}", np.asarray(v)
+
+
+def datasets(group) -> list:
+    """Every dataset under an HDF5 group, sub-groups included (a coupled run's tasks/bed/...)."""
+    found = []
+    group.visititems(lambda name, obj: found.append(obj) if isinstance(obj, h5py.Dataset) else None)
+    return found

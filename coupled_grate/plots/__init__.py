@@ -1,7 +1,8 @@
 """PNG figures of a run file: `plot_run(run_path, out_dir)` writes those that suit the run.
 
 Each figure family is a module (profiles, balance, velocity, fields; particles for DEM runs;
-burning for beds that convert; particle for single particles; freeboard for freeboard runs); matplotlib is imported only
+burning for beds that convert; particle for single particles; freeboard for freeboard runs; a
+coupled run: its bed's and its freeboard's, and coupling's); matplotlib is imported only
 when a figure is drawn, on the Agg backend.
 """
 from __future__ import annotations
@@ -13,6 +14,11 @@ from .common import has_vibration
 
 def _figures(run):
     """(plot function, applies) in the order the figures are written."""
+    if run.grid_attrs.get("kind") == "coupled":                 # each part's figures on its records, then the loop's
+        from .coupling import plot_coupling, plot_exchange
+        parts = [(lambda r, out, f=f, p=p: f(r.part(p), out), a) for p in ("bed", "freeboard")
+                 for f, a in _figures(run.part(p))]
+        return parts + [(plot_exchange, True), (plot_coupling, True)]
     if run.grid_attrs.get("model") == "particle":
         from .particle import plot_particle_conversion, plot_tga
         return [(plot_particle_conversion, True), (plot_tga, float(run.grid_attrs["tga_rate"]) > 0.0)]

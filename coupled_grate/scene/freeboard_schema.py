@@ -249,7 +249,8 @@ class MarchSection:
 class FreeboardSection:
     """The freeboard: gas energy and species above the bed, radiation onto it."""
     furnace: FurnaceSection = param(doc="geometry and mesh")
-    segments: tuple[BedSegmentSection, ...] = param(doc="the bed's gas along the grate, segment by segment")
+    segments: tuple[BedSegmentSection, ...] = param([], doc="the bed's gas along the grate, segment by segment "
+                                                       "(required alone; a coupled scene's bed gives it)")
     walls: WallsSection = param(doc="walls")
     outlet: OutletSection = param(doc="the outlet")
     nozzles: tuple[NozzleSection, ...] = param([], doc="secondary air nozzles")
@@ -257,7 +258,8 @@ class FreeboardSection:
     radiation: RadiationSection = section(RadiationSection)
     march: MarchSection = param(doc="pseudo-transient march")
 
-    def check(self, prefix="freeboard"):
+    def check(self, prefix="freeboard", coupled=False):
+        """(key, message) pairs; coupled: the bed gives the gas, [[freeboard.segments]] must be absent."""
         f = self.furnace
         yield from f.check()
         yield from self.radiation.check()
@@ -271,15 +273,11 @@ class FreeboardSection:
             yield f"{prefix}.gas.buoyancy", ("= true with an outline: the buoyancy is balanced exactly on the "
                                              "rectangular grid only (on gmsh triangles a stratified gas at rest "
                                              "diverged on a coarse mesh); set it false")
-        x = 0.0
-        for i, s in enumerate(self.segments):
-            if s.x_end <= x:
-                yield f"{prefix}.segments[{i}].x_end", f"= {s.x_end}: segments must follow along x (previous end {x})"
-            x = s.x_end
-        if not self.segments or abs(x - f.length) > 1e-9 * f.length:
-            yield f"{prefix}.segments", (f"end at x = {x}: they must cover the bed, 0 .. furnace.length = {f.length}")
-        if sum(s.mass_flux for s in self.segments) <= 0.0 and not self.nozzles:
-            yield f"{prefix}.segments", "no gas enters the furnace (every mass_flux is 0 and there are no nozzles)"
+        if coupled and self.segments:
+            yield f"{prefix}.segments", ("given in a coupled scene, whose bed gives the gas along the grate: remove "
+                                         "[[freeboard.segments]] (coupling.segments sets the exchange's layout)")
+        if not coupled:
+            yield from self._check_segments(prefix)
         span = f.side_lengths()
         o = self.outlet
         if not o.start < o.end <= span[o.side]:
@@ -291,3 +289,14 @@ class FreeboardSection:
                                                           f"{n.side} wall (0..{span[n.side]} m)")
             elif n.side == o.side and a < o.end and b > o.start:
                 yield f"{prefix}.nozzles[{i}].position", f"= {n.position}: the opening overlaps the outlet"
+
+    def _check_segments(self, prefix):
+        f, x = self.furnace, 0.0
+        for i, s in enumerate(self.segments):
+            if s.x_end <= x:
+                yield f"{prefix}.segments[{i}].x_end", f"= {s.x_end}: segments must follow along x (previous end {x})"
+            x = s.x_end
+        if not self.segments or abs(x - f.length) > 1e-9 * f.length:
+            yield f"{prefix}.segments", (f"end at x = {x}: they must cover the bed, 0 .. furnace.length = {f.length}")
+        if sum(s.mass_flux for s in self.segments) <= 0.0 and not self.nozzles:
+            yield f"{prefix}.segments", "no gas enters the furnace (every mass_flux is 0 and there are no nozzles)"

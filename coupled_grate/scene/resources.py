@@ -114,6 +114,8 @@ def machine_memory() -> float:
 
 def estimate(scene, n_species: int = 0) -> Estimate:
     """The Estimate of a validated Scene (n_species: the freeboard mechanism's species count)."""
+    if scene.coupling is not None:
+        return _coupled(scene, n_species)
     if scene.freeboard is not None:
         return _freeboard(scene.freeboard, n_species)
     if scene.particle is not None:
@@ -196,6 +198,19 @@ def _freeboard(fb, n_species) -> Estimate:
         per_cell += FREEBOARD_BYTES_PER_ORDINATE_CELL * order * (order + 2) / 2
     return Estimate(BASE["freeboard"] + per_cell * cells, cells, "cells", cells * fb.march.max_steps,
                     "cell-steps", key, hint, work_bound=True)
+
+
+def _coupled(scene, n_species) -> Estimate:
+    """A coupled scene in one process: the bed's memory and the freeboard's beyond the shared
+    interpreter; the work bound: the freeboard's march (max_steps) once per coupling interval."""
+    from dataclasses import replace
+    fb = _freeboard(scene.freeboard, n_species)
+    bed = _dem(scene) if scene.bed.model == "dem" else _continuum(scene)
+    c = scene.coupling
+    solves = 1 + int(round((scene.time.end - c.ignition) / c.interval))
+    shared = BASE["dem" if scene.bed.model == "dem" and scene.bed.conversion is None else
+                  "burning" if scene.bed.model == "dem" else "continuum"]        # the bed's own estimate's base
+    return replace(fb, memory=fb.memory + bed.memory - shared, work=fb.work * solves)
 
 
 def too_big(est: Estimate, limit: float | None = None):

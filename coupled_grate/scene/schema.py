@@ -15,6 +15,7 @@ import re
 from dataclasses import dataclass
 
 from .conversion_schema import BedConversionSection, FuelSection, ParticleSection
+from .coupling_schema import CouplingSection
 from .freeboard_schema import FreeboardSection
 from .materials import MATERIAL_SETS
 from .params import param, section
@@ -526,6 +527,7 @@ class Scene:
     time: TimeSection | None = None
     bed: ContinuumBedSection | DemBedSection | None = None
     freeboard: FreeboardSection | None = None
+    coupling: CouplingSection | None = None
     grate: GrateSection | None = None
     pellets: PelletSection | None = None
     output: OutputSection = section(OutputSection)
@@ -547,13 +549,37 @@ class Scene:
             yield "bed", ("missing required table [bed], [freeboard] or [particle]: a scene runs a bed, a freeboard, "
                           "(coupled) both, or a single particle")
             return
+        if self.freeboard is not None and self.bed is not None:
+            yield from self._check_coupled()
+            return
+        if self.coupling is not None:
+            yield "coupling", "[coupling] couples a [bed] with a [freeboard]: this scene has only one of them; remove it"
+            return
         if self.freeboard is not None:
-            if self.bed is not None:
-                yield "freeboard", ("a scene with both [bed] and [freeboard] is a coupled run, which arrives with the "
-                                    "coupling issue; run the freeboard alone on a bed-gas profile ([[freeboard.segments]])")
-                return
             yield from self.freeboard.check()
             return
+        yield from self._check_bed()
+
+    def _check_coupled(self):
+        """A bed and a freeboard coupled: [coupling], a converting bed on the freeboard's mechanism."""
+        if self.coupling is None:
+            yield "coupling", ("missing required table [coupling]: a scene with both [bed] and [freeboard] is a "
+                               "coupled run (its interval at least)")
+            return
+        if getattr(self.bed, "conversion", None) is None:
+            yield "bed.conversion", "missing: a coupled bed must convert (it gives the freeboard its gas)"
+            return
+        if self.bed.conversion.mechanism != self.freeboard.gas.mechanism:
+            yield "freeboard.gas.mechanism", (f"= {self.freeboard.gas.mechanism!r}, the bed's gas is of "
+                                              f"bed.conversion.mechanism = {self.bed.conversion.mechanism!r}: "
+                                              "a coupled scene needs one mechanism for both")
+            return
+        yield from self.freeboard.check(coupled=True)
+        yield from self._check_bed()
+        if self.time is not None:
+            yield from self.coupling.check(self.time)
+
+    def _check_bed(self):
         if self.time is None:
             yield "time", "missing required table [time]: a bed scene needs its time step and end"
             return
@@ -579,7 +605,7 @@ class Scene:
         yield from self._check_continuum()
 
     def _check_particle(self):
-        for name in ("bed", "freeboard"):
+        for name in ("bed", "freeboard", "coupling"):
             if getattr(self, name) is not None:
                 yield name, f"a [particle] scene runs one particle in a given gas: remove [{name}]"
                 return

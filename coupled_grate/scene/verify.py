@@ -40,11 +40,12 @@ def verify(loaded: LoadedScene, memory_limit: float | None = None) -> Verified:
             return Verified(est)
         from ..freeboard.inputs import FreeboardInputs, mechanism
         f = scene.freeboard
-        sol, _ = mechanism(f.gas, f.radiation)
+        fuel = scene.fuel if scene.coupling is not None else None      # coupled: the bed's CmHn
+        sol, _ = mechanism(f.gas, f.radiation, fuel)
         est = estimate(scene, sol.n_species)
         _refuse_if_too_big(est, memory_limit)
         inputs = FreeboardInputs(furnace=f.furnace, segments=f.segments, outlet=f.outlet, nozzles=f.nozzles,
-                                 gas=f.gas, radiation=f.radiation)
+                                 gas=f.gas, radiation=f.radiation, fuel=fuel)
         return Verified(est, inputs)
     except SceneValueError as e:
         raise SceneError(loaded.path, e.key, e.message) from None

@@ -43,7 +43,7 @@ def _assert_refused(path, code, out, err):
 
 def test_the_corpus_holds_80_bad_scenes_of_every_kind():
     kinds = {p.parent.name for p in BAD}
-    assert len(BAD) >= 80 and kinds == {"continuum", "dem", "freeboard", "conversion"}
+    assert len(BAD) >= 80 and kinds == {"continuum", "dem", "freeboard", "conversion", "coupled"}
 
 
 @pytest.mark.parametrize("path", BAD, ids=lambda p: f"{p.parent.name}/{p.stem}")

@@ -16,9 +16,9 @@ def cli(*args, cwd=None):
                           capture_output=True, text=True, cwd=cwd)
 
 
-def test_default_scene_is_the_continuous_case():
+def test_default_scene_is_the_coupled_lab_rig():
     loaded, state = _scene_and_state(None, None)
-    assert loaded.scene.scene.name == "sousa_continuous" and state is None
+    assert loaded.scene.scene.name == "lab_pellet_grate_coupled" and state is None
 
 
 def test_run_file_layout(write_scene, tmp_path):

@@ -311,9 +311,13 @@ class ContinuumConversion:
         q = profile(self.bed.flux, x)
         a = share[occ_i, occ_j]
         power = q[occ_j] * g.dx * g.width * a / N
-        d = (6.0 / np.pi * Q[occ_i, occ_j, 2 + VOL * self.S:2 + (VOL + 1) * self.S].sum(axis=1) / N) ** (1.0 / 3.0)
+        d = self._diameters(Q, occ_i, occ_j, N)
         sky = np.minimum(0.5, 0.5 * g.dx * g.width / d ** 2 * a / N)
         return power, sky
+
+    def _diameters(self, Q, occ_i, occ_j, N):
+        """The present mean particle diameter [m] of each occupied element."""
+        return (6.0 / np.pi * Q[occ_i, occ_j, 2 + VOL * self.S:2 + (VOL + 1) * self.S].sum(axis=1) / N) ** (1.0 / 3.0)
 
     # ---------------------------------------------------------------- what came and went
     def count_fed(self, particles):
@@ -369,17 +373,18 @@ class ContinuumConversion:
 
     def bed_to_gas(self):
         """The gas leaving the bed per column (coupling.exchange.BedToGas): the surface layer's
-        temperature (its elements' outer shells, by the share each holds) and the bed's thickness."""
+        temperature (its elements' outer shells: the T whose sigma T^4 is their mean emitted flux,
+        by the area each exposes) and the bed's thickness."""
         g, Q = self.grid, self.Q
         P = Q[:, :, PACKING]
         occ_i, occ_j = np.nonzero(Q[:, :, COUNT] > 0.0)
         N = Q[occ_i, occ_j, COUNT]
         power, sky = self._exposure(Q, occ_i, occ_j, N, self.m_full) if occ_i.size else (np.zeros(0), np.zeros(0))
-        w = sky * N
+        w = sky * N * self._diameters(Q, occ_i, occ_j, N) ** 2         # each element's emitting area, to scale
         T_out = self.T_guess[occ_i, occ_j, -1]
-        num = np.bincount(occ_j, w * T_out, minlength=g.nx)
+        num = np.bincount(occ_j, w * T_out ** 4, minlength=g.nx)
         den = np.bincount(occ_j, w, minlength=g.nx)
-        T_s = np.where(den > 0.0, num / np.maximum(den, 1e-300), np.nan)
+        T_s = np.where(den > 0.0, (num / np.maximum(den, 1e-300)) ** 0.25, np.nan)
         return self.bed.bed_to_gas(T_s, P.sum(axis=0) / (g.pellets.bulk_density * g.dx * g.width))
 
     def balance(self) -> dict:
@@ -428,6 +433,7 @@ class ContinuumConversion:
                 "flux": np.array(self.bed.flux, float).reshape(-1, 2), "T_guess": self.T_guess.copy(),
                 "q_out": self.q_out.copy(), "totals": np.array([t[k] for k in sorted(t)]),
                 "steps": np.int64(self.steps), "Q": self.Q.copy(),
+                "emission": np.zeros(0) if self.bed.emission is None else self.bed.emission.copy(),
                 "initial": np.concatenate([[self.initial[0], self.initial[1]], self.initial[2]]),
                 "initial_formation": np.float64(self.initial_formation)}
 
@@ -444,6 +450,8 @@ class ContinuumConversion:
         self.q_out[:] = st["q_out"]
         self.Q = np.array(st["Q"])
         self.steps = int(st["steps"])
+        emission = np.asarray(st.get("emission", np.zeros(0)), float)
+        self.bed.emission = emission.copy() if emission.size else None
         ini = np.asarray(st["initial"])
         self.initial = (float(ini[0]), float(ini[1]), ini[2:].copy())
         self.initial_formation = float(st["initial_formation"])

@@ -97,6 +97,11 @@ class ContinuumBed:
     def time(self) -> float:
         return self.step * self.dt
 
+    @property
+    def conversion_dt(self) -> float:
+        """The conversion's step [s] (its gas changes only then); 0 for a bed without conversion."""
+        return self.convert_every * self.dt
+
     def advance(self, t_target: float) -> None:
         """Advance to the step nearest t_target [s] (the clock is an integer step count)."""
         n = int(round(t_target / self.dt)) - self.step
@@ -203,7 +208,7 @@ class ContinuumBed:
         out.update(self.burning.along(np.linspace(0.0, self.length, self.nx + 1)))
         return out
 
-    def grid(self) -> dict:
+    def grid_description(self) -> dict:
         """Static description of the discretisation (`/grid` of the run file)."""
         g = self._grid()
         if self.burning is not None:                          # the gas cells are the elements

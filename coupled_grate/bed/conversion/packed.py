@@ -143,6 +143,8 @@ class PackedBed:
         self.k_wall = 1.0
         self.T_wall = section.wall_temperature
         self.props = self._cell_properties()
+        self.emission = None                 # [W] per column: what its exposed particles emitted in the last step
+        self.grate_heat = np.zeros(self.gas.ncol)   # [W] per column: the furnace's flux the grate gave the air
         self.totals = {"furnace": 0.0, "walls": 0.0, "air_mass": 0.0, "air_enthalpy": 0.0, "gas_mass": 0.0,
                        "gas_enthalpy": 0.0, "ash_mass": 0.0, "ash_enthalpy": 0.0}
         self.totals.update({f"{way}_{e}": 0.0 for way in ("air", "gas") for e in ELEMENTS})
@@ -210,7 +212,8 @@ class PackedBed:
         Gw = np.zeros((m.n, 2))
         K.h2o_conductances(m.mw, m.V, m.T, e, m.par, dt, Gw)
         C_H2O = np.zeros_like(g.C_O2)
-        prepare_cells(col, cell, g.ncol, g.nz, g.G_in, g.Y_in, g.T_in, g.P, self.W, self.nasa, g.idx, w * hA, T_surf,
+        T_in = self._air_over_the_grate(col, exposed, w, power)
+        prepare_cells(col, cell, g.ncol, g.nz, g.G_in, g.Y_in, T_in, g.P, self.W, self.nasa, g.idx, w * hA, T_surf,
                       np.ascontiguousarray(m.T[:, -1]), np.ascontiguousarray(w * Gc[:, 0]),
                       np.ascontiguousarray(w * Gw[:, 0]), np.ascontiguousarray(Gw[:, 1]), g.T_cell, g.C_O2, C_H2O)
         e[:, K.ENV_TG] = g.T_cell[col, cell]
@@ -226,13 +229,15 @@ class PackedBed:
         boiling = (m.mw[:, -1] > 0.0) & (m.T[:, -1] >= m.par[K.T_BOIL] * (1.0 - 1e-12))
         beta = np.where(boiling, 0.0, C_out * -np.expm1(-hA * dt / C_out))   # dq/dT_gas of the step [J/K]
         out = m.advance(dt)
-        self.totals["furnace"] += float(w[exposed] @ out[exposed, K.OUT_Q_RAD])
+        self.totals["furnace"] += float(w[exposed] @ out[exposed, K.OUT_Q_RAD]) + self.grate_heat.sum() * dt
+        emitted = w[exposed] * (m.par[K.EPS] * power[exposed] * dt - out[exposed, K.OUT_Q_RAD])   # [J]: absorbed less net
+        self.emission = np.bincount(col[exposed], emitted, minlength=g.ncol) / dt
         self.totals["o2_taken"] -= float(w @ out[:, K.OUT_KMOL])               # kmol of O2 the char took
         self.totals["walls"] += float(w @ q_wall * dt)
         status = np.zeros(3, np.int64)
         excess = np.zeros((g.ncol, g.nz))
         T_pre = g.T_cell.copy()
-        collect_cells(col, cell, g.ncol, g.nz, dt, g.G_in, g.Y_in, g.T_in, g.P, self.W, self.nasa, g.idx,
+        collect_cells(col, cell, g.ncol, g.nz, dt, g.G_in, g.Y_in, T_in, g.P, self.W, self.nasa, g.idx,
                       np.ascontiguousarray(w[:, None] * out[:, K.OUT_KMOL:K.OUT_KMOL + 6]),
                       np.ascontiguousarray(w * out[:, K.OUT_H_GAS]), np.ascontiguousarray(w * out[:, K.OUT_Q_CONV]),
                       w * beta, g.G_cell, g.Y_cell, g.T_cell, excess, status)
@@ -272,15 +277,57 @@ class PackedBed:
             self.totals[f"gas_{el}"] += float(top @ (g.Y_cell[:, -1] @ self.atoms[:, j]) * dt)
         self.props = self._cell_properties()
 
+    def _air_over_the_grate(self, col, exposed, w, power):
+        """The primary air's temperature per column as it leaves the grate into the bed [K]: the
+        furnace's flux that no particle intercepts (a thin or empty layer) falls on the grate,
+        which absorbs eps of it (the bed's gray plane, as the freeboard sees it; the rest is
+        reflected) and gives it to the air passing through: G (h(T_in') - h(T_in)) = eps (q A -
+        intercepted) per column (`grate_heat` [W]); a column without air keeps none (the radiation
+        passes onto nothing there, as before: what a freeboard sends it, the coupled balances show)."""
+        from ...chemistry.thermo import mixture_temperature, mixture_thermo
+        g = self.gas
+        area = np.diff(g.edges) * self.depth
+        q = profile(self.flux, 0.5 * (g.edges[1:] + g.edges[:-1]))
+        intercepted = np.bincount(col[exposed], w[exposed] * power[exposed], minlength=g.ncol)
+        aired = g.G_in > 0.0
+        self.grate_heat = np.where(aired, self.model.par[K.EPS] * np.maximum(q * area - intercepted, 0.0), 0.0)
+        if not np.any(self.grate_heat > 0.0):
+            return g.T_in
+        cp, h = np.empty(g.ncol), np.empty(g.ncol)
+        mixture_thermo(self.nasa, self.W, g.T_in.copy(), g.Y_in.copy(), cp, h)
+        h[aired] += self.grate_heat[aired] / g.G_in[aired]
+        T = g.T_in.copy()
+        if mixture_temperature(self.nasa, self.W, h, np.ascontiguousarray(g.Y_in), T):
+            raise ValueError("bed gas: no temperature for the primary air heated by the grate")
+        return T
+
+    def radiating_temperature(self):
+        """(ncol,) [K] per column: the T of a gray plane of the particles' emissivity over the
+        column that emits what its exposed particles emitted to the furnace in the last step
+        (eps sigma T^4 (width x depth) = their emission: what they absorbed, eps times the power
+        they intercepted, less their net gain), so that a freeboard treating the bed as such a
+        plane exchanges with it what the bed itself does; NaN where none emitted (before the
+        first step, an empty column). The particles emit from their exposed upper halves, pi/2
+        of the area they intercept for a full surface layer, so a layer at T radiates as a plane
+        at (pi/2)^(1/4) T = 1.12 T."""
+        if self.emission is None:
+            return np.full(self.gas.ncol, np.nan)
+        area = np.diff(self.gas.edges) * self.depth
+        flux = self.emission / (self.model.par[K.EPS] * SIGMA * area)
+        return np.where(flux > 0.0, np.maximum(flux, 1e-300) ** 0.25, np.nan)
+
     def bed_to_gas(self, T_surface, height):
         """The gas leaving the bed's top per column, as coupling.exchange.BedToGas: the top cells'
-        mass flux [kg/(m2 s)], Y and T; each column's surface temperature T_surface [K] (NaN where
-        nothing is exposed: the gas's) and the bed's height there above the grate [m] (ncol,),
-        as the bed model sees them."""
+        mass flux [kg/(m2 s)], Y and T; each column's surface temperature: its radiating
+        temperature (radiating_temperature), or before the bed has stepped `T_surface` [K] (its
+        exposed particles', NaN where none), or else the gas's; the bed's height there above the
+        grate [m] (ncol,), as the bed model sees them."""
         from ...coupling.exchange import BedToGas
         g = self.gas
         width = np.diff(g.edges)
-        T_s = np.where(np.isfinite(T_surface), T_surface, g.T_cell[:, -1])
+        T_s = self.radiating_temperature()
+        T_s = np.where(np.isfinite(T_s), T_s, T_surface)
+        T_s = np.where(np.isfinite(T_s), T_s, g.T_cell[:, -1])
         Y = g.Y_cell[:, -1]
         return BedToGas(x_edges=g.edges.copy(), mass_flux=g.G_cell[:, -1] / (width * self.depth),
                         species=tuple(self.species), Y=Y / Y.sum(axis=1, keepdims=True), T_gas=g.T_cell[:, -1].copy(),

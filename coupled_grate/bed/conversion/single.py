@@ -135,7 +135,7 @@ class SingleParticle:
             out["T_program"] = self.tga_T(self.time)
         return out
 
-    def grid(self) -> dict:
+    def grid_description(self) -> dict:
         r = (np.arange(self.shells) + 1.0) / self.shells * 0.5 * self.spec.diameter
         return {"x": r, "species": np.array(EXCHANGE_SPECIES, dtype="S8"),
                 "attrs": dict(model=self.name, dt=self.dt, shells=self.shells, biot=self.biot,

@@ -260,7 +260,7 @@ class DemConversion:
                 "T_centre": m.T[:, 0].copy(), "moisture_fraction": m.mw.sum(axis=1) / total,
                 "organic_fraction": m.mf.sum(axis=1) / total, "char_fraction": m.mc.sum(axis=1) / total}
 
-    def grid(self) -> dict:
+    def grid_description(self) -> dict:
         """The gas columns' cell edges [m] and the front's temperature [K], for the run file."""
         g = self.bed.gas
         return {"gas_x_edges": g.edges.copy(), "gas_y_edges": g.y_floor + g.dz * np.arange(g.nz + 1),
@@ -269,8 +269,8 @@ class DemConversion:
 
     def bed_to_gas(self):
         """The gas leaving the bed's top per gas column (coupling.exchange.BedToGas): each column's
-        surface temperature from its exposed particles' surfaces, weighted by the width each
-        intercepts; its height the highest particle top."""
+        surface temperature from its exposed particles' surfaces (the T whose sigma T^4 is their
+        mean, weighted by the width each intercepts); its height the highest particle top."""
         s, g = self.system, self.bed.gas
         T_surface = self.particles()["T_surface"]
         col, _ = g.locate(s.x, s.y)
@@ -280,8 +280,8 @@ class DemConversion:
         T_s, height = np.full(g.ncol, np.nan), np.zeros(g.ncol)
         for c in range(g.ncol):
             mine = (col == c) & (seen > 0.0)
-            if mine.any():                                   # weighted by what each intercepts
-                T_s[c] = float(T_surface[mine] @ seen[mine] / seen[mine].sum())
+            if mine.any():                                   # sigma T^4 weighted by what each intercepts
+                T_s[c] = float(T_surface[mine] ** 4 @ seen[mine] / seen[mine].sum()) ** 0.25
             mine = col == c
             if mine.any():
                 height[c] = float(np.max(s.y[mine] + s.r[mine])) - g.y_floor
@@ -303,6 +303,7 @@ class DemConversion:
               "flux": np.array(self.bed.flux, float).reshape(-1, 2),
               "released_before": self.released_before.copy(),
               "totals": np.array([t[k] for k in sorted(t)]), "steps": np.int64(self.steps),
+              "emission": np.zeros(0) if self.bed.emission is None else self.bed.emission.copy(),
               "initial": np.concatenate([[self.initial[0], self.initial[1]], self.initial[2]]),
               "initial_formation": np.float64(self.initial_formation)}
         return st
@@ -317,6 +318,8 @@ class DemConversion:
         for k, v in zip(sorted(t), st["totals"]):
             t[k] = float(v)
         self.steps = int(st["steps"])
+        emission = np.asarray(st.get("emission", np.zeros(0)), float)
+        self.bed.emission = emission.copy() if emission.size else None
         self.released_before = np.array(st["released_before"])
         ini = np.asarray(st["initial"])
         self.initial = (float(ini[0]), float(ini[1]), ini[2:].copy())

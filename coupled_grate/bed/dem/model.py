@@ -177,6 +177,13 @@ class DemBed:
         return self.burning.steps if self.frozen else self.system.steps
 
     @property
+    def conversion_dt(self) -> float:
+        """The conversion's step [s] (its gas changes only then); 0 for a bed without conversion."""
+        if self.burning is None:
+            return 0.0
+        return self.dt if self.frozen else self.convert_every * self.dt
+
+    @property
     def time(self) -> float:
         return self.step * self.dt if self.frozen else self.system.time
 
@@ -296,7 +303,7 @@ class DemBed:
             out.update(self.burning.particles())
         return out
 
-    def grid(self) -> dict:
+    def grid_description(self) -> dict:
         """Static description (`/grid`): bins along x of the surface height, the box, dt."""
         edges = self.edges
         grid = {"x": 0.5 * (edges[1:] + edges[:-1]), "x_edges": edges,
@@ -306,7 +313,7 @@ class DemBed:
                               initial_mass=self.initial_mass,
                               feed_rate=self.feeder.rate if self.feeder is not None else 0.0)}
         if self.burning is not None:                          # the gas columns, the front's definition
-            more = self.burning.grid()
+            more = self.burning.grid_description()
             grid["attrs"].update(more.pop("attrs"))
             grid.update(more)
         return grid
