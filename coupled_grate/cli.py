@@ -1,4 +1,4 @@
-"""coupled-grate: run | check | plot | mixing | scenes.
+"""coupled-grate: run | check | plot | mixing | scenes | worker.
 
 Exit codes: 0 success; 2 bad input (one line naming the file, the key and what is allowed);
 1 numerical failure (what diverged, where, and the last checkpoint kept).
@@ -32,6 +32,10 @@ def _parser():
     m.add_argument("--to", dest="t2", type=float, help="last time of the window [s] (default: the last record)")
     m.add_argument("--out", help="HDF5 file for the arrays (default: <run>_mixing.h5)")
     sub.add_parser("scenes", help="list the embedded scenes")
+    w = sub.add_parser("worker", help="solve a coupled run's freeboard in this process (coupling.freeboard = "
+                                      "'worker' or 'external'); the bed runs in `coupled-grate run`")
+    w.add_argument("side", choices=["freeboard"], help="the side this process takes")
+    w.add_argument("folder", help="the run's exchange folder (it holds job.h5)")
     return p
 
 
@@ -54,7 +58,8 @@ def _cmd_check(args):
                 f"radiation {s.freeboard.radiation.method}, steady state (at most {s.freeboard.march.max_steps} steps"
                 + (")" if s.coupling is None else
                    f" per solve) every {s.coupling.interval:g} s ({s.coupling.scheme}) from {s.coupling.ignition:g} "
-                   f"to {s.time.end:g} s"))
+                   f"to {s.time.end:g} s" + ("" if s.coupling.freeboard == "in_process" else
+                                             f", the freeboard in {s.coupling.freeboard} worker process")))
     elif s.particle is not None:
         p = s.particle
         what = (f"a {p.diameter * 1e3:g} mm particle of {s.fuel.name} ({p.model} temperature model) in gas at "
@@ -131,18 +136,27 @@ def _cmd_mixing(args):
     return 0
 
 
+def _cmd_worker(args):
+    from .coupling.worker import serve
+    return serve(args.folder)
+
+
 def main(argv=None):
     args = _parser().parse_args(argv)
     from .core.diagnostics import InputError, NumericalFailure
+    from .coupling.transport import ExchangeError
     from .scene.load import SceneError
     try:
         return {"run": _cmd_run, "check": _cmd_check, "plot": _cmd_plot, "mixing": _cmd_mixing,
-                "scenes": _cmd_scenes}[args.command](args)
+                "scenes": _cmd_scenes, "worker": _cmd_worker}[args.command](args)
     except (SceneError, InputError) as e:
         print(e, file=sys.stderr)              # "FILE: key: what is allowed", one line
         return 2
     except NumericalFailure as e:
         print(f"numerical failure: {e}", file=sys.stderr)
+        return 1
+    except ExchangeError as e:                 # a worker whose run is gone or never wrote
+        print(f"exchange: {e}", file=sys.stderr)
         return 1
     except OSError as e:                       # a file that cannot be written (disk full, rights)
         print(f"{e.filename or ''}: cannot write: {e.strerror or e}", file=sys.stderr)

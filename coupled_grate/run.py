@@ -65,27 +65,44 @@ def _run_coupled(loaded, inputs, state, restart, out, signals, *, progress, comm
     from .coupling.transport import FileTransport, MemoryTransport
     scene = loaded.scene
     c = scene.coupling
-    transport = MemoryTransport()
+    transport, folder = MemoryTransport(), None
     if c.transport == "files":
-        transport = FileTransport(c.folder or out.with_name(out.stem + ".exchange"))
+        folder = Path(c.folder or out.with_name(out.stem + ".exchange"))
+        transport = FileTransport(folder, timeout=c.timeout)
     bars = []                                   # the time loop's progress bar, once it exists
 
     def solved(m):                              # each freeboard solve: the exchange's state on the bar
         if bars:
             worst = max(m.residual, key=lambda k: m.residual[k]) if m.coupled and m.history else None
-            bars[0].set_postfix_str(f"freeboard solve {m.exchanges} ({m.freeboard.step - m.freeboard.solve_from} steps)"
+            bars[0].set_postfix_str(f"freeboard solve {m.exchanges} ({m.answered['steps']} steps)"
                                     + (f", largest change {worst} {m.residual[worst]:.2g}" if worst else ""))
+    remote = c.freeboard != "in_process"
     try:
-        model = build_coupled(scene, inputs, transport=transport, solved=solved)
+        model = build_coupled(scene, inputs, transport=transport, solved=solved, remote=remote)
     except SceneValueError as e:
         raise SceneError(loaded.path, e.key, e.message) from None
+
+    def start_worker(model):                    # after a restart's restore: the worker starts from that state
+        from .coupling.worker import FreeboardWorker, prepare
+        prepare(folder, model, loaded.text, loaded.path)
+        if c.freeboard == "external":
+            print(f"{out}: waiting for a freeboard worker on {folder} (up to {c.timeout:g} s per message): start "
+                  f"coupled-grate worker freeboard {folder}", file=sys.stderr)
+            return lambda: (folder / "stop").touch()
+        worker = FreeboardWorker(folder)
+        model.alive = worker.alive
+        return worker.stop
     return _run_bed(loaded, model, state, restart, out, signals, progress=progress, command=command,
-                    finished=lambda m: m.steady, bar_made=bars.append)
+                    finished=lambda m: m.steady, bar_made=bars.append, started=start_worker if remote else None)
 
 
-def _run_bed(loaded, model, state, restart, out, signals, *, progress, command, finished=None, bar_made=None) -> int:
+def _run_bed(loaded, model, state, restart, out, signals, *, progress, command, finished=None, bar_made=None,
+             started=None) -> int:
     """A bed's (or a coupled model's) time loop, from the checkpoint `state` of file `restart` if
-    given; bar_made(bar): told of the progress bar (a coupled run writes its exchange on it)."""
+    given; bar_made(bar): told of the progress bar (a coupled run writes its exchange on it);
+    started(model): called once the model is restored, returns what to call when the loop ends
+    (a coupled run's freeboard worker). A failure the model is `resumable` from (a lost worker:
+    the model back at its last complete exchange) is checkpointed before it is reported."""
     scene = loaded.scene
     if state is not None:
         try:
@@ -107,13 +124,21 @@ def _run_bed(loaded, model, state, restart, out, signals, *, progress, command, 
 
     sim = build_simulation(scene, model, writer=writer, checkpointer=checkpointer, progress=advanced,
                            stop_requested=lambda: signals.requested, finished=finished)
+    ended = started(model) if started is not None else None
     try:
         sim.run()
     except NumericalFailure as e:
+        if getattr(e, "resumable", False):
+            checkpointer.save(model)
+            writer.publish()
         last = (f"last checkpoint {checkpointer.last_path} (t = {checkpointer.last_time:g} s)"
                 if checkpointer.last_path is not None else "no checkpoint was written yet")
-        raise NumericalFailure(f"{e}; records up to then are in {out}; {last}") from None
+        again = (f"; continue with: coupled-grate run --restart {checkpointer.last_path} --out {out}"
+                 if getattr(e, "resumable", False) else "")
+        raise NumericalFailure(f"{e}; records up to then are in {out}; {last}{again}") from None
     finally:                              # on failure or interruption too: keep what was recorded
+        if ended is not None:
+            ended()
         bar.close()
         writer.close()
     if sim.stopped:
@@ -281,8 +306,9 @@ def coupled_summary(model, out, steady) -> str:
              f"  bed: {model.bed.burning.summary()}"]
     if not model.coupled:
         return "\n".join(lines + ["  the coupling never started (coupling.ignition beyond the run)"])
-    lines += ["  furnace: " + summary(model.freeboard, "last solve").split(": ", 1)[1]]
-    air, ex = furnace_air_ratio(model.freeboard), model.freeboard.exit_state()
+    freeboard = model.synced_freeboard()
+    lines += ["  furnace: " + summary(freeboard, "last solve").split(": ", 1)[1]]
+    air, ex = furnace_air_ratio(freeboard), freeboard.exit_state()
     lines.append(f"  air: what enters the furnace (the bed's gas and the nozzles' air) has an air ratio of "
                  f"{air['lambda']:.3f} by its elements; burnt out it would leave {100 * air['X_O2_dry']:.2f} % O2 (dry): "
                  f"the exit holds {100 * ex['X_dry'].get('O2', 0.0):.2f} %, the exit burnt out "

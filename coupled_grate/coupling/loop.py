@@ -30,7 +30,7 @@ from ..core.diagnostics import NumericalFailure
 from .exchange import GasToBed
 from .flows import change, flows_of, gas_of
 from .remap import remap_bed_gas, remap_flux
-from .transport import Message
+from .transport import ExchangeError, Message
 
 RESIDUALS = ("mass_flux", "species", "T_gas", "T_surface", "q_rad_in")
 ELEMENTS = ("C", "H", "O", "N")
@@ -39,15 +39,69 @@ LEDGER = ("mass_in", "mass_out", "mass_stored", "energy_in", "energy_out", "ener
     f"{e}_{way}" for e in ELEMENTS for way in ("in", "out", "stored"))
 
 
+def answer(freeboard, transport, iteration, *, alive=None, producer="freeboard"):
+    """The freeboard side of exchange `iteration`: take the bed's gas, march to the steady state
+    from the last one (a warm start) and send back the radiation onto the bed, with, as the
+    message's extra, the freeboard's records (`outputs/...`), its flows for the coupled balances
+    (`flows/...`: freeboard_flows), its state (`state/...`: a checkpoint's) and the march's
+    `steps`: the bed side keeps all it records from the message, so that one process and two
+    give the same run file."""
+    message = transport.receive("bed_to_gas", iteration, alive)
+    freeboard.apply(message.payload)
+    try:
+        steps, _ = freeboard.solve_steady()
+    except RuntimeError as e:
+        raise NumericalFailure(f"coupling: the freeboard at t = {message.time:g} s: {e}") from None
+    extra = {f"outputs/{k}": v for k, v in freeboard.outputs().items()}
+    extra.update({f"flows/{k}": v for k, v in freeboard_flows(freeboard).items()})
+    extra.update({f"state/{k}": v for k, v in freeboard.state().items()})
+    extra["steps"] = steps
+    transport.send(Message("gas_to_bed", iteration, message.time, producer, freeboard.flux_to_bed(), extra))
+
+
+def freeboard_flows(fb) -> dict:
+    """The freeboard's steady flows per m of depth: mass [kg/s] and enthalpy [W] in (all
+    openings, backflow included), out, and from the bed; elements [kmol/s] likewise; heat into
+    the walls and into the bed [W]."""
+    from ..freeboard.gas import enthalpy
+    from .stoichiometry import _atoms
+    b, sol, bed = fb.balance(), fb.solution, fb.bed
+    atoms, names = _atoms(sol)
+    W = sol.atomic_weights
+    m_bed = bed.mass_flux * np.diff(bed.x_edges)
+    el_bed = ((m_bed[:, None] * bed.Y) / fb.mech.W).sum(axis=0) @ atoms
+    pick = lambda e, i: b["elements"].get(e, (0.0, 0.0))[i] / W[names.index(e)] if e in names else 0.0  # noqa: E731
+    return {"in": b["mass_in"], "out": b["mass_out"], "H_in": b["enthalpy_in"], "H_out": b["enthalpy_out"],
+            "bed": float(m_bed.sum()), "H_bed": float(m_bed @ enthalpy(fb.mech, bed.T_gas, bed.Y)),
+            "walls": sum(v for k, v in b["radiated"].items() if k != "bottom") + sum(b["convected"].values()),
+            "to_bed": b["radiated"].get("bottom", 0.0),
+            **{f"in_{e}": pick(e, 0) for e in ELEMENTS}, **{f"out_{e}": pick(e, 1) for e in ELEMENTS},
+            **{f"bed_{e}": float(el_bed[names.index(e)]) if e in names else 0.0 for e in ELEMENTS}}
+
+
+def _part(items, name):
+    """{key: value} of the `name/...` entries of `items`, the prefix taken off."""
+    return {k.split("/", 1)[1]: v for k, v in items.items() if k.startswith(name + "/")}
+
+
+class ExchangeLost(NumericalFailure):
+    """A remote freeboard that died or stalls; the model is back at its last complete exchange
+    (`resumable`: a checkpoint of it continues the run)."""
+    resumable = True
+
+
 class CoupledModel:
     """bed (a burning DEM or continuum bed), freeboard (FreeboardModel), transport (Memory- or
     FileTransport); segments: the exchange's edges in the freeboard's coordinate [m]; stretch:
-    remap.Stretch of the bed's span onto the furnace's; the [coupling] keys (scene/coupling_schema.py)."""
+    remap.Stretch of the bed's span onto the furnace's; the [coupling] keys (scene/coupling_schema.py).
+    remote: the freeboard is solved by another process (a worker serving `answer` on the same
+    transport; alive() says why it is gone, or None): `freeboard` is then this process's copy,
+    built alike, for the run file's grid and the records before the first exchange."""
     name = "coupled"
 
     def __init__(self, bed, freeboard, transport, *, segments, stretch, interval, scheme="lagged", ignition=0.0,
                  relax_flux=1.0, relax_gas=1.0, tolerance=1e-3, max_iterations=30, steady_window=0,
-                 steady_tolerance=0.01, diverged_factor=100.0, solved=None):
+                 steady_tolerance=0.01, diverged_factor=100.0, solved=None, remote=False, alive=None):
         from ..freeboard.gas import enthalpy, temperature
         self.bed, self.freeboard, self.transport = bed, freeboard, transport
         self.segments, self.stretch = np.asarray(segments, float), stretch
@@ -56,6 +110,9 @@ class CoupledModel:
         self.tolerance, self.max_iterations, self.diverged_factor = tolerance, max_iterations, diverged_factor
         self.steady_window, self.steady_tolerance = steady_window, steady_tolerance
         self.solved = solved                   # solved(model): told after each freeboard solve (progress)
+        self.remote, self.alive = remote, alive
+        self.answered = {}                     # the last answer's extra (answer): the freeboard's records, flows, state
+        self._synced = True                    # whether the local freeboard holds the last answer's state
         mech = freeboard.mech
         self.enthalpy = lambda T, Y: enthalpy(mech, T, Y)                           # noqa: E731
         self.temperature = lambda h, Y, T: temperature(mech, h, Y, T)                # noqa: E731
@@ -92,6 +149,18 @@ class CoupledModel:
             self._interval()
 
     def _interval(self):
+        """One coupling interval; a remote freeboard lost on the way leaves the model as it was."""
+        before = self.state() if self.remote else None
+        try:
+            self._coupling_interval()
+        except ExchangeError as e:
+            if before is None:
+                raise
+            self.restore(before)
+            raise ExchangeLost(f"coupling: the interval ending at t = {(self.step + 1) * self.dt:g} s: {e}; the run "
+                               f"is back at t = {self.time:g} s, its last complete exchange") from None
+
+    def _coupling_interval(self):
         t1 = (self.step + 1) * self.dt
         if not self.coupled and self.time >= self.ignition - 1e-9 * self.dt:
             self._first_exchange(self._to_segments(self.bed.sources()))     # the bed's gas as it is now
@@ -166,8 +235,13 @@ class CoupledModel:
         gas = gas_of(flows, self.segments, self.species, self.temperature)
         self.exchanges += 1
         self.transport.send(Message("bed_to_gas", self.exchanges, time, "bed", gas))
-        self._answer(self.exchanges)
-        return flows, self.transport.receive("gas_to_bed", self.exchanges).payload
+        if not self.remote:
+            answer(self.freeboard, self.transport, self.exchanges)
+        message = self.transport.receive("gas_to_bed", self.exchanges, self.alive)
+        self.answered, self._synced = message.extra, not self.remote
+        if self.solved is not None:
+            self.solved(self)
+        return flows, message.payload
 
     def _first_exchange(self, flows):
         """The freeboard's first solve on the bed's gas as it is; its flux onto the bed unrelaxed."""
@@ -194,21 +268,6 @@ class CoupledModel:
         self.flux = flux
         self.bed.apply(remap_flux(self.stretch.to_bed(flux), self.bed_edges))
 
-    # -- the freeboard side ---------------------------------------------------------------------
-
-    def _answer(self, iteration):
-        """The freeboard takes the bed's gas of `iteration`, solves, and sends its flux back."""
-        fb = self.freeboard
-        message = self.transport.receive("bed_to_gas", iteration)
-        fb.apply(message.payload)
-        try:
-            fb.solve_steady()
-        except RuntimeError as e:
-            raise NumericalFailure(f"coupling: the freeboard at t = {message.time:g} s: {e}") from None
-        if self.solved is not None:
-            self.solved(self)
-        self.transport.send(Message("gas_to_bed", iteration, message.time, "freeboard", fb.flux_to_bed()))
-
     # -- steady test, balances --------------------------------------------------------------------
 
     def _steady_test(self):
@@ -231,29 +290,10 @@ class CoupledModel:
         t = dict(b.bed.totals, held_mass=mass, held_enthalpy=H, **{f"held_{e}": v for e, v in zip("CHON", E)})
         return {k: v / b.bed.depth for k, v in t.items()}
 
-    def _freeboard_flows(self):
-        """The freeboard's steady flows per m of depth: mass [kg/s] and enthalpy [W] in (all
-        openings, backflow included), out, and from the bed; elements [kmol/s] likewise; heat into
-        the walls and into the bed [W]."""
-        fb = self.freeboard
-        b, sol = fb.balance(), fb.solution
-        names, W = list(sol.element_names), sol.atomic_weights
-        bed = fb.bed
-        m_bed = bed.mass_flux * np.diff(bed.x_edges)
-        atoms = np.array([[sol.n_atoms(k, e) for e in range(sol.n_elements)] for k in range(sol.n_species)])
-        el_bed = ((m_bed[:, None] * bed.Y) / fb.mech.W).sum(axis=0) @ atoms
-        pick = lambda e, i: b["elements"].get(e, (0.0, 0.0))[i] / W[names.index(e)] if e in names else 0.0  # noqa: E731
-        return {"in": b["mass_in"], "out": b["mass_out"], "H_in": b["enthalpy_in"], "H_out": b["enthalpy_out"],
-                "bed": float(m_bed.sum()), "H_bed": float(m_bed @ self.enthalpy(bed.T_gas, bed.Y)),
-                "walls": sum(v for k, v in b["radiated"].items() if k != "bottom") + sum(b["convected"].values()),
-                "to_bed": b["radiated"].get("bottom", 0.0),
-                **{f"in_{e}": pick(e, 0) for e in ELEMENTS}, **{f"out_{e}": pick(e, 1) for e in ELEMENTS},
-                **{f"bed_{e}": float(el_bed[names.index(e)]) if e in names else 0.0 for e in ELEMENTS}}
-
     def _ledger_row(self, start):
         """The coupled system's flows over the interval just done (LEDGER): the bed's from its
         totals' change since `start`, the freeboard's from its last solve times the interval."""
-        now, f, dt = self._bed_totals(), self._freeboard_flows(), self.dt
+        now, f, dt = self._bed_totals(), _part(self.answered, "flows"), self.dt
         d = {k: now[k] - start[k] for k in now}
         fuel = self.bed.burning.fuel
         row = {"mass_in": d["fed_mass"] + d["air_mass"] + (f["in"] - f["bed"]) * dt,
@@ -305,7 +345,8 @@ class CoupledModel:
         the segments (exchange/...: NaN before the coupling starts) and the loop's figures
         (coupling/...)."""
         out = {f"bed/{k}": v for k, v in self.bed.outputs().items()}
-        out.update({f"freeboard/{k}": v for k, v in self.freeboard.outputs().items()})
+        records = _part(self.answered, "outputs") or self.freeboard.outputs()
+        out.update({f"freeboard/{k}": v for k, v in records.items()})
         n = len(self.segments) - 1
         nan = np.full(n, np.nan)
         gas, flux = self.exchanged_gas(), self.flux
@@ -344,7 +385,8 @@ class CoupledModel:
         """Everything needed to continue bit for bit: each part's state and the loop's."""
         st = {f"bed/{k}": v for k, v in self.bed.state().items()}
         if self.coupled:
-            st.update({f"freeboard/{k}": v for k, v in self.freeboard.state().items()})
+            fb = _part(self.answered, "state") or self.freeboard.state()
+            st.update({f"freeboard/{k}": v for k, v in fb.items()})
             st["coupling/gas"] = self.gas
             st["coupling/flux"] = np.vstack([self.flux.q_rad_in, self.flux.q_rad_net, self.flux.T_gas_above])
         st["coupling/counters"] = np.array([self.step, self.exchanges, self.iterations, self.steady_change], float)
@@ -356,22 +398,36 @@ class CoupledModel:
 
     def restore(self, st: dict) -> None:
         """Continue from `state()`; ValueError if it does not fit this scene."""
-        part = lambda name: {k.split("/", 1)[1]: v for k, v in st.items() if k.startswith(name + "/")}  # noqa: E731
-        self.bed.restore(part("bed"))
-        c = part("coupling")
+        self.bed.restore(_part(st, "bed"))
+        c = _part(st, "coupling")
         step, self.exchanges, self.iterations, self.steady_change = c["counters"]
         self.step, self.exchanges, self.iterations = int(step), int(self.exchanges), int(self.iterations)
         self.residual = dict(zip(RESIDUALS, map(float, c["residual"])))
         self.history = [tuple(r) for r in np.asarray(c["history"])]
         self.means = [tuple(r) for r in np.asarray(c["means"])]
         self.ledger = [np.array(r) for r in np.asarray(c["ledger"])]
+        self.answered, self._synced = {}, True
         if "gas" not in c:
             return
-        if np.shape(c["gas"]) != (len(self.segments) - 1, 2 * self.K + 5):
-            raise ValueError(f"the checkpoint's exchange has shape {np.shape(c['gas'])}, this scene's "
-                             f"({len(self.segments) - 1}, {2 * self.K + 5}): another segment layout or mechanism")
-        self.gas = np.array(c["gas"], float)
-        self.freeboard.apply(self.exchanged_gas())
-        self.freeboard.restore(part("freeboard"))
+        self.restore_freeboard(st)
         q, net, above = np.asarray(c["flux"])
         self._apply_flux(GasToBed(self.segments, q, net, above))
+
+    def restore_freeboard(self, st: dict) -> None:
+        """The freeboard (and the bed's gas last sent up) of `state()` (a worker's start)."""
+        gas = np.asarray(st["coupling/gas"], float)
+        if gas.shape != (len(self.segments) - 1, 2 * self.K + 5):
+            raise ValueError(f"the checkpoint's exchange has shape {gas.shape}, this scene's "
+                             f"({len(self.segments) - 1}, {2 * self.K + 5}): another segment layout or mechanism")
+        self.gas = gas
+        self.freeboard.apply(self.exchanged_gas())
+        self.freeboard.restore(_part(st, "freeboard"))
+
+    def synced_freeboard(self):
+        """The freeboard as the last answer left it (a remote one's state restored into the local
+        copy; its radiation fields are taken again from the state: the summary's figures)."""
+        if not self._synced:
+            self.freeboard.apply(self.exchanged_gas())
+            self.freeboard.restore(_part(self.answered, "state"))
+            self._synced = True
+        return self.freeboard

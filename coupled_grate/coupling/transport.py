@@ -5,19 +5,20 @@ DEM and Fluent did).
 A message is one profile (`BedToGas` or `GasToBed`) with its `iteration` (the coupling step it
 belongs to), `time` [s] and `producer`. In a folder it is one HDF5 file per kind,
 `bed_to_gas.h5` and `gas_to_bed.h5`, with root attributes `schema_version`, `kind`, `iteration`,
-`time`, `producer`, `species` and one dataset per field; it is written to a temporary name in
+`time`, `producer`, `species`, one dataset per field and, under `extra/`, what the producer adds
+(the freeboard's records, flows and state: loop.py); it is written to a temporary name in
 the same folder and `os.replace`d, so that a reader sees the previous message or the new one,
 never half of one (a writer killed mid-write leaves the previous message readable). A file of
 another schema or kind, one that cannot be read (truncated), or one of a later iteration than
 asked for is an ExchangeError naming it; one of an earlier iteration is a message not yet
-written: the reader waits for it, and after `timeout` [s] says which file it waited for (the
-producer died or stalls).
+written: the reader waits for it, and says which file it waited for after `timeout` [s] (the
+producer died or stalls), or at once when its `alive()` check says the producer is gone.
 """
 from __future__ import annotations
 
 import os
 import time as clock
-from dataclasses import MISSING, dataclass, fields
+from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path
 
 import h5py
@@ -35,12 +36,14 @@ class ExchangeError(RuntimeError):
 
 @dataclass(frozen=True)
 class Message:
-    """One exchanged profile: kind ('bed_to_gas' or 'gas_to_bed'), iteration, time [s], producer."""
+    """One exchanged profile: kind ('bed_to_gas' or 'gas_to_bed'), iteration, time [s], producer;
+    extra: named arrays the producer adds ({'outputs/T': ..., ...})."""
     kind: str
     iteration: int
     time: float
     producer: str
     payload: BedToGas | GasToBed
+    extra: dict = field(default_factory=dict)
 
 
 class MemoryTransport:
@@ -52,7 +55,7 @@ class MemoryTransport:
     def send(self, message: Message) -> None:
         self.messages[message.kind] = message
 
-    def receive(self, kind: str, iteration: int) -> Message:
+    def receive(self, kind: str, iteration: int, alive=None) -> Message:
         m = self.messages.get(kind)
         if m is None or m.iteration != iteration:
             have = "none" if m is None else f"iteration {m.iteration}"
@@ -74,6 +77,8 @@ def write_message(path, message: Message) -> None:
                 f.attrs["species"] = ",".join(value)
             else:
                 f[fld.name] = np.asarray(value, float)
+        for name, value in message.extra.items():
+            f[f"extra/{name}"] = np.asarray(value)
         f.flush()
         os.fsync(f.id.get_vfd_handle())
     os.replace(tmp, path)
@@ -97,7 +102,11 @@ def read_message(path) -> Message:
                 elif fld.default is MISSING:
                     raise ExchangeError(f"{path}: the {a['kind']} message lacks its field {fld.name!r}")
             payload = cls(**values)
-            return Message(str(a["kind"]), int(a["iteration"]), float(a["time"]), str(a["producer"]), payload)
+            extra = {}
+            if "extra" in f:
+                f["extra"].visititems(lambda name, obj: extra.__setitem__(name, obj[()])
+                                      if isinstance(obj, h5py.Dataset) else None)
+            return Message(str(a["kind"]), int(a["iteration"]), float(a["time"]), str(a["producer"]), payload, extra)
     except (OSError, KeyError) as e:
         raise ExchangeError(f"{path}: cannot read the exchange file (truncated or not HDF5): {e}") from None
     except ValueError as e:
@@ -124,11 +133,14 @@ class FileTransport:
         path = self.path(kind)
         return read_message(path) if path.exists() else None
 
-    def receive(self, kind: str, iteration: int) -> Message:
+    def receive(self, kind: str, iteration: int, alive=None) -> Message:
+        """The message of `kind` and `iteration`, waited for; alive(): None while its producer
+        runs, else why it does not (then the wait ends at once, naming the file)."""
         path = self.path(kind)
         deadline = clock.monotonic() + self.timeout
         seen = None
         while True:
+            gone = alive() if alive is not None else None     # (asked first: a message written before it died counts)
             if path.exists():
                 m = read_message(path)
                 if m.iteration == iteration:
@@ -137,8 +149,10 @@ class FileTransport:
                     raise ExchangeError(f"{path}: holds iteration {m.iteration}, ahead of the {iteration} asked for "
                                         "(another run writes to this folder, or a worker runs ahead)")
                 seen = m.iteration
+            have = "no file" if seen is None else f"iteration {seen}"
+            if gone:
+                raise ExchangeError(f"{path}: no message of iteration {iteration} (it holds {have}): {gone}")
             if clock.monotonic() > deadline:
-                have = "no file" if seen is None else f"iteration {seen}"
                 raise ExchangeError(f"{path}: no message of iteration {iteration} after {self.timeout:g} s (it holds "
                                     f"{have}): its producer died or stalls")
             clock.sleep(self.poll)

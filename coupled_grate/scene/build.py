@@ -30,11 +30,13 @@ def build_freeboard(scene: Scene, inputs=None, flow_progress=None, bed_gas=None)
                           flow_progress=flow_progress, bed_gas=bed_gas)
 
 
-def build_coupled(scene: Scene, inputs=None, *, transport=None, flow_progress=None, solved=None):
+def build_coupled(scene: Scene, inputs=None, *, transport=None, flow_progress=None, solved=None, remote=False):
     """The CoupledModel of a scene with [bed], [freeboard] and [coupling]: the bed; the exchange's
     segments (coupling.segments equal ones over the furnace's bed, or the bed's gas columns laid
     onto it); the freeboard, on the mechanism with the fuel's CmHn as the bed's, started on the
-    bed's gas as it is; the transport (in memory unless given). inputs: scene.verify's FreeboardInputs; solved(model): told after each freeboard solve."""
+    bed's gas as it is; the transport (in memory unless given). inputs: scene.verify's
+    FreeboardInputs; solved(model): told after each freeboard solve; remote: a worker solves the
+    freeboard (CoupledModel's remote)."""
     import numpy as np
 
     from ..coupling.loop import CoupledModel
@@ -58,7 +60,8 @@ def build_coupled(scene: Scene, inputs=None, *, transport=None, flow_progress=No
                         stretch=stretch, interval=c.interval, scheme=c.scheme, ignition=c.ignition,
                         relax_flux=c.relax_flux, relax_gas=c.relax_gas, tolerance=c.tolerance,
                         max_iterations=c.max_iterations, steady_window=c.steady_window,
-                        steady_tolerance=c.steady_tolerance, diverged_factor=c.diverged_factor, solved=solved)
+                        steady_tolerance=c.steady_tolerance, diverged_factor=c.diverged_factor, solved=solved,
+                        remote=remote)
 
 
 def build_simulation(scene: Scene, model, *, writer=None, checkpointer=None, progress=None, stop_requested=None,

@@ -41,9 +41,20 @@ class CouplingSection:
     transport: str = param("memory", choices=("memory", "files"),
                            doc="how the profiles travel: in memory, or as files in `folder` (atomic, checked)")
     folder: str = param("", doc="the exchange folder (transport = 'files'; '' = <run file stem>.exchange)")
+    freeboard: str = param("in_process", choices=("in_process", "worker", "external"),
+                           doc="where the freeboard is solved: in the run's process; in a worker process the run "
+                               "starts (`coupled-grate worker freeboard FOLDER`, transport = 'files'); or in one "
+                               "the user starts on the folder the run names (another machine, a shared folder)")
+    timeout: float = param(3600.0, unit="s", lo=0.0, lo_open=True, hi=1e7,
+                           doc="transport = 'files': how long either side waits for the other's message before "
+                               "it stops, naming the file (a worker the run started is watched: its end stops "
+                               "the run at once)")
 
     def check(self, time):
         """(key, message) pairs against the scene's [time] (dt, end)."""
+        if self.freeboard != "in_process" and self.transport != "files":
+            yield "coupling.freeboard", (f"= {self.freeboard!r} exchanges through files: allowed with "
+                                         "coupling.transport = 'files' only")
         steps = self.interval / time.dt if time.dt > 0.0 else 1.0
         if time.dt > 0.0 and abs(steps - round(steps)) > 1e-9 * steps:
             yield "coupling.interval", f"= {self.interval}: allowed a whole number of time.dt = {time.dt}"

@@ -6,7 +6,9 @@ exchange segments, 30 s intervals after a 120 s igniter):
   radiation (what the bed absorbed against what the freeboard sent it: the lagged scheme's bed
   absorbs the previous interval's flux);
 - a run restarted from its checkpoint ends bit for bit like the one that was not stopped, and
-  the exchange through files gives the same records as in memory;
+  the exchange through files gives the same records as in memory, as does the freeboard solved
+  in a worker process; a worker killed mid-run stops the run at once, back at its last complete
+  exchange, from which a new worker continues it to the same end;
 - the iterated scheme converges in an interval, and its converged exchange does not depend on
   the flux's under-relaxation beyond the tolerance's reach."""
 from __future__ import annotations
@@ -82,6 +84,41 @@ def test_files_carry_the_exchange_as_memory_does(uninterrupted, tmp_path):
     assert sorted(p.name for p in tmp_path.glob("*.h5")) == ["bed_to_gas.h5", "gas_to_bed.h5"]
 
 
+def test_a_freeboard_worker_gives_the_one_process_run(uninterrupted, tmp_path):
+    from coupled_grate.coupling.loop import ExchangeLost
+    from coupled_grate.coupling.transport import FileTransport
+    from coupled_grate.coupling.worker import FreeboardWorker, prepare
+    from coupled_grate.scene.load import load_scene_text
+    from tests.conftest import scene_text
+    _, records, _ = uninterrupted
+    text = scene_text("lab_pellet_grate_coupled", **TINY, coupling__transport='"files"',
+                      coupling__freeboard='"worker"')
+    model = build_coupled(load_scene_text(text, "<rig>").scene, transport=FileTransport(tmp_path, timeout=60.0),
+                          remote=True)
+
+    def start():
+        prepare(tmp_path, model, text, "")
+        worker = FreeboardWorker(tmp_path)
+        model.alive = worker.alive
+        return worker
+    worker, mine = start(), {}
+    try:
+        _run(model, 180.0, mine)
+        worker.process.kill()                      # the worker dies between two exchanges
+        worker.process.wait()
+        with pytest.raises(ExchangeLost, match="exited with code -9.*back at t = 180 s"):
+            model.advance(210.0)
+        assert model.time == 180.0
+        worker = start()                           # a new worker, from the last complete exchange
+        _run(model, 210.0, mine)
+    finally:
+        worker.stop()
+    assert worker.process.returncode == 0          # it stopped when told to
+    for t in (180, 210):
+        for name, value in records[t].items():
+            assert np.array_equal(np.asarray(value), np.asarray(mine[t][name]), equal_nan=True), (t, name)
+
+
 @pytest.mark.parametrize("relax", [1.0, 0.5])
 def test_the_iterated_scheme_converges_whatever_the_relaxation(relax):
     model = tiny(coupling__scheme='"iterated"', coupling__relax_flux=relax, coupling__tolerance=1e-4,
@@ -96,8 +133,9 @@ def test_the_iterated_scheme_converges_whatever_the_relaxation(relax):
 
 
 def test_the_command_line_runs_plots_and_restarts_a_coupled_scene(write_scene, tmp_path):
-    """`run` through exchange files, its summary and run file, `plot`; a run stopped at 150 s and
-    continued with `--restart` to 180 s ends with the uninterrupted run's records."""
+    """`run` through exchange files, its summary and run file, `plot`; the freeboard in a worker
+    process the run starts gives the same run file; a run stopped at 150 s and continued with
+    `--restart` to 180 s ends with the uninterrupted run's records."""
     import h5py
 
     from tests.conftest import run_cli
@@ -113,8 +151,14 @@ def test_the_command_line_runs_plots_and_restarts_a_coupled_scene(write_scene, t
     assert r.returncode == 0, r.stderr
     names = {p.name for p in (tmp_path / "figs").iterdir()}
     assert {"coupled_exchange.png", "coupled_loop.png", "freeboard_fields.png", "along_grate.png"} <= names
-    part = tmp_path / "part.h5"
+    part, apart = tmp_path / "part.h5", tmp_path / "apart.h5"
     assert run_cli("run", short, "--out", part, "--quiet").returncode == 0
+    r = run_cli("run", short, "--out", apart, "--quiet", "--set", "coupling.freeboard=worker")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "apart.exchange" / "stop").exists() and (tmp_path / "apart.exchange" / "job.h5").exists()
+    with h5py.File(part) as f, h5py.File(apart) as g:
+        for name in f["tasks"]["freeboard"]:
+            assert np.array_equal(f["tasks/freeboard"][name][()], g["tasks/freeboard"][name][()], equal_nan=True), name
     r = run_cli("run", full, "--restart", tmp_path / "part.checkpoint.h5", "--out", part, "--quiet")
     assert r.returncode == 0, r.stderr
     with h5py.File(out) as f, h5py.File(part) as g:

@@ -37,11 +37,14 @@ def test_round_trip_is_exact(transport, tmp_path):
     gas = _gas()
     flux = GasToBed(gas.x_edges, np.array([1e4, 2e4, 3e4, 4e4]) / 3.0, np.full(4, -1.0 / 7.0), np.full(4, 1234.5))
     t.send(Message("bed_to_gas", 3, 180.0, "bed", gas))
-    t.send(Message("gas_to_bed", 3, 180.0, "freeboard", flux))
+    extra = {"outputs/T": np.arange(6.0).reshape(2, 3) / 7.0, "flows/in": 0.1, "steps": 17}
+    t.send(Message("gas_to_bed", 3, 180.0, "freeboard", flux, extra))
     m = t.receive("bed_to_gas", 3)
-    assert (m.kind, m.iteration, m.time, m.producer) == ("bed_to_gas", 3, 180.0, "bed")
+    assert (m.kind, m.iteration, m.time, m.producer, m.extra) == ("bed_to_gas", 3, 180.0, "bed", {})
     _same(m.payload, gas)
-    _same(t.receive("gas_to_bed", 3).payload, flux)
+    m = t.receive("gas_to_bed", 3)
+    _same(m.payload, flux)
+    assert set(m.extra) == set(extra) and all(np.array_equal(m.extra[k], v) for k, v in extra.items())
 
 
 def test_truncated_foreign_and_early_files_are_errors_naming_them(tmp_path):
@@ -61,6 +64,10 @@ def test_truncated_foreign_and_early_files_are_errors_naming_them(tmp_path):
         t.receive("bed_to_gas", 4)
     with pytest.raises(ExchangeError, match=r"bed_to_gas.h5: no message of iteration 6 after 0.3 s .*producer died"):
         t.receive("bed_to_gas", 6)                                  # a stale file: its producer never wrote the next
+    t.timeout = 60.0                                                # a producer known gone: no waiting for the timeout
+    with pytest.raises(ExchangeError, match=r"no message of iteration 6 \(it holds iteration 5\): the worker exited"):
+        t.receive("bed_to_gas", 6, alive=lambda: "the worker exited")
+    assert t.receive("bed_to_gas", 5, alive=lambda: "the worker exited").iteration == 5   # what it wrote still counts
 
 
 def test_a_message_lacking_a_field_is_refused(tmp_path):
