@@ -59,7 +59,8 @@ def _cmd_check(args):
                 + (")" if s.coupling is None else
                    f" per solve) every {s.coupling.interval:g} s ({s.coupling.scheme}) from {s.coupling.ignition:g} "
                    f"to {s.time.end:g} s" + ("" if s.coupling.freeboard == "in_process" else
-                                             f", the freeboard in {s.coupling.freeboard} worker process")))
+                                             (", the freeboard in a worker process the run starts" if s.coupling.freeboard == "worker" else
+                                                 ", the freeboard in a worker process the user starts (coupled-grate worker)"))))
     elif s.particle is not None:
         p = s.particle
         what = (f"a {p.diameter * 1e3:g} mm particle of {s.fuel.name} ({p.model} temperature model) in gas at "
