@@ -319,7 +319,8 @@ def coupled_summary(model, out, steady) -> str:
     for window in windows:
         b = model.coupled_balance(window)
         lines.append(f"  coupled system's balances over {'the last ' if window else ''}{b['time']:g} s: mass "
-                     f"{b['mass']:.1e}, energy {b['energy']:.1e} of the heating value fed, elements "
+                     f"{b['mass']:.1e}, energy {b['energy']:.1e} of the heating value fed (or of the energy through, "
+                     f"if larger), elements "
                      f"{max(abs(v) for v in b['elements'].values()):.1e}; between the two sides: the bed's gas less "
                      f"the furnace's {b['gas']:.1e} (mass), {b['gas_enthalpy']:.1e} (enthalpy), the radiation the bed "
                      f"absorbed less the furnace sent {b['radiation']:.1e} of the heating value")

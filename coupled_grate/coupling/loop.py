@@ -52,11 +52,15 @@ def answer(freeboard, transport, iteration, *, alive=None, producer="freeboard")
         steps, _ = freeboard.solve_steady()
     except RuntimeError as e:
         raise NumericalFailure(f"coupling: the freeboard at t = {message.time:g} s: {e}") from None
+    try:
+        flux = freeboard.flux_to_bed()
+    except ValueError as e:                      # a non-finite radiation field
+        raise NumericalFailure(f"coupling: the freeboard's radiation onto the bed at t = {message.time:g} s: {e}") from None
     extra = {f"outputs/{k}": v for k, v in freeboard.outputs().items()}
     extra.update({f"flows/{k}": v for k, v in freeboard_flows(freeboard).items()})
     extra.update({f"state/{k}": v for k, v in freeboard.state().items()})
     extra["steps"] = steps
-    transport.send(Message("gas_to_bed", iteration, message.time, producer, freeboard.flux_to_bed(), extra))
+    transport.send(Message("gas_to_bed", iteration, message.time, producer, flux, extra))
 
 
 def freeboard_flows(fb) -> dict:
@@ -127,6 +131,7 @@ class CoupledModel:
         self.history = []                      # (interval, iteration, time, *RESIDUALS) per exchange
         self.means = []                        # (gas mass flow, q onto the bed, solid held) per coupled interval
         self.steady_change = np.nan
+        self.seconds = self.dt                 # the bed's last interval [s] (whole conversion steps: _bed_end)
         self.ledger = []                       # LEDGER terms per coupled interval (balances)
 
     # -- time ---------------------------------------------------------------------------------
@@ -165,7 +170,7 @@ class CoupledModel:
         if not self.coupled and self.time >= self.ignition - 1e-9 * self.dt:
             self._first_exchange(self._to_segments(self.bed.sources()))     # the bed's gas as it is now
         if not self.coupled:                                                # the igniter's time: the bed alone
-            self.bed.advance(t1)
+            self.bed.advance(self._bed_end(t1) * self.bed.dt)
             self.step += 1
             return
         start = self._bed_totals()
@@ -208,11 +213,22 @@ class CoupledModel:
         gas = remap_bed_gas(self.stretch.to_freeboard(bed_gas), self.segments, self.enthalpy, self.temperature)
         return flows_of(gas, self.enthalpy)
 
-    def _advance_bed(self, t1):
-        """Advance the bed to t1 [s]; its gas over the interval, time-averaged, as flows."""
-        bed, t0 = self.bed, self.bed.time
+    def _bed_end(self, t1):
+        """The bed's step nearest t1 [s] that ends a conversion step (at least the next one): the
+        gas of a conversion step is its release since the one before, so an interval of whole
+        conversion steps averages exactly what the bed released in it. (In steps: a DEM's time
+        is its own sum.)"""
+        bed = self.bed
         every = max(1, int(round(bed.conversion_dt / bed.dt)))           # bed steps per conversion step
-        end = bed.step + int(round((t1 - t0) / bed.dt))                  # (in steps: a DEM's time is its own sum)
+        steps = bed.step + (t1 - bed.time) / bed.dt
+        return every * max(bed.step // every + 1, int(round(steps / every)))
+
+    def _advance_bed(self, t1):
+        """Advance the bed to t1 [s] (_bed_end); its gas over the interval, time-averaged, as
+        flows; `self.seconds` [s] the bed advanced."""
+        bed, t0 = self.bed, self.bed.time
+        every = max(1, int(round(bed.conversion_dt / bed.dt)))
+        end = self._bed_end(t1)
         total, seconds = 0.0, 0.0
         while bed.step < end:
             before, first = bed.time, bed.step
@@ -225,6 +241,7 @@ class CoupledModel:
         if seconds <= 0.0:
             raise NumericalFailure(f"coupling: the bed did not advance from t = {t0:g} s to {t1:g} s")
         mean = gas_of(total / seconds, self.bed_edges, self.species, self.temperature)
+        self.seconds = seconds
         return self._to_segments(mean)
 
     def _send_gas(self, flows, time):
@@ -232,7 +249,10 @@ class CoupledModel:
         it, and take the freeboard's answer."""
         if self.gas is not None and self.relax_gas < 1.0:
             flows = self.gas + self.relax_gas * (flows - self.gas)
-        gas = gas_of(flows, self.segments, self.species, self.temperature)
+        try:
+            gas = gas_of(flows, self.segments, self.species, self.temperature)
+        except ValueError as e:                  # a non-finite or negative gas
+            raise NumericalFailure(f"coupling: the bed's gas at t = {time:g} s: {e}") from None
         self.exchanges += 1
         self.transport.send(Message("bed_to_gas", self.exchanges, time, "bed", gas))
         if not self.remote:
@@ -293,7 +313,7 @@ class CoupledModel:
     def _ledger_row(self, start):
         """The coupled system's flows over the interval just done (LEDGER): the bed's from its
         totals' change since `start`, the freeboard's from its last solve times the interval."""
-        now, f, dt = self._bed_totals(), _part(self.answered, "flows"), self.dt
+        now, f, dt = self._bed_totals(), _part(self.answered, "flows"), self.seconds    # (the bed's interval)
         d = {k: now[k] - start[k] for k in now}
         fuel = self.bed.burning.fuel
         row = {"mass_in": d["fed_mass"] + d["air_mass"] + (f["in"] - f["bed"]) * dt,
@@ -313,7 +333,9 @@ class CoupledModel:
     def coupled_balance(self, window=None) -> dict:
         """The coupled system's balances over the coupled intervals (the last `window` of them if
         given), per m of depth: `mass`, `energy` and `elements` ({C, H, O, N}) relative residuals
-        (in - out - stored over what came in; energy over the fuel's heating value fed) and the
+        (in - out - stored over the largest of in, out and stored: a short transient feeds little
+        carbon while the bed gives off its own; energy over the largest of the fuel's heating
+        value fed and the energy in and out) and the
         internal mismatches, where the two sides disagree on what passed between them: `gas`
         and `gas_enthalpy` (the bed's gas out less what the freeboard took, relative to it) and
         `radiation` (what the bed absorbed from the furnace less what the freeboard sent it,
@@ -323,12 +345,13 @@ class CoupledModel:
             return {}
         rows = np.array(self.ledger[-window:] if window else self.ledger)
         t = dict(zip(LEDGER, rows.sum(axis=0)))
-        scale = t["heating"] if t["heating"] > 0.0 else max(abs(t["energy_in"]), 1e-300)
+        scale = max(t["heating"], abs(t["energy_in"]), abs(t["energy_out"]), 1e-300)
         rel = lambda a, b: (a - b) / max(abs(a), 1e-300)                             # noqa: E731
-        return {"mass": (t["mass_in"] - t["mass_out"] - t["mass_stored"]) / max(t["mass_in"], 1e-300),
+        of = lambda *v: max(max(abs(x) for x in v), 1e-300)                          # noqa: E731
+        return {"mass": (t["mass_in"] - t["mass_out"] - t["mass_stored"]) / of(t["mass_in"], t["mass_out"]),
                 "energy": (t["energy_in"] - t["energy_out"] - t["energy_stored"]) / scale,
-                "elements": {e: (t[f"{e}_in"] - t[f"{e}_out"] - t[f"{e}_stored"]) / max(abs(t[f"{e}_in"]), 1e-300)
-                             for e in ELEMENTS},
+                "elements": {e: (t[f"{e}_in"] - t[f"{e}_out"] - t[f"{e}_stored"])
+                             / of(t[f"{e}_in"], t[f"{e}_out"], t[f"{e}_stored"]) for e in ELEMENTS},
                 "gas": rel(t["gas_bed"], t["gas_freeboard"]),
                 "gas_enthalpy": rel(t["gas_enthalpy_bed"], t["gas_enthalpy_freeboard"]),
                 "radiation": (t["radiation_bed"] - t["radiation_freeboard"]) / scale,

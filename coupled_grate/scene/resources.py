@@ -69,6 +69,7 @@ class Estimate:
     size_bound: bool = False
     work_bound: bool = False
     settle_work: float = 0.0          # particle-steps of a burning bed's settling before it converts
+    bed: "Estimate | None" = None     # a coupled scene's bed (its work beside the freeboard's)
 
     @property
     def seconds(self) -> float:
@@ -79,9 +80,15 @@ class Estimate:
         size = f"up to {self.size:,}" if self.size_bound else f"{self.size:,}"
         work = "at most" if self.size_bound or self.work_bound else "about"
         settle = f" after {self.settle_work:.2g} particle-steps of settling" if self.settle_work else ""
-        return (f"memory {'up to' if self.size_bound else 'about'} {format_bytes(self.memory)}; {size} "
-                f"{self.size_unit}, {work} {self.work:.2g} {self.unit}{settle} ({work} "
-                f"{format_seconds(self.seconds)} of stepping)")
+        own = (f"memory {'up to' if self.size_bound else 'about'} {format_bytes(self.memory)}; {size} "
+               f"{self.size_unit}, {work} {self.work:.2g} {self.unit}{settle} ({work} "
+               f"{format_seconds(self.seconds)} of stepping)")
+        if self.bed is None:
+            return own
+        b = self.bed
+        return own.replace(" of stepping)", " of the freeboard's stepping)") + (
+            f"; the bed {'up to ' if b.size_bound else ''}{b.size:,} {b.size_unit}, {b.work:.2g} {b.unit} (about "
+            f"{format_seconds(b.seconds)} of its stepping)")
 
 
 def format_bytes(b: float) -> str:
@@ -202,7 +209,8 @@ def _freeboard(fb, n_species) -> Estimate:
 
 def _coupled(scene, n_species) -> Estimate:
     """A coupled scene in one process: the bed's memory and the freeboard's beyond the shared
-    interpreter; the work bound: the freeboard's march (max_steps) once per coupling interval."""
+    interpreter; the work bound: the freeboard's march (max_steps) once per coupling interval,
+    and the bed's own (its estimate, beside)."""
     from dataclasses import replace
     fb = _freeboard(scene.freeboard, n_species)
     bed = _dem(scene) if scene.bed.model == "dem" else _continuum(scene)
@@ -210,7 +218,7 @@ def _coupled(scene, n_species) -> Estimate:
     solves = 1 + int(round((scene.time.end - c.ignition) / c.interval))
     shared = BASE["dem" if scene.bed.model == "dem" and scene.bed.conversion is None else
                   "burning" if scene.bed.model == "dem" else "continuum"]        # the bed's own estimate's base
-    return replace(fb, memory=fb.memory + bed.memory - shared, work=fb.work * solves)
+    return replace(fb, memory=fb.memory + bed.memory - shared, work=fb.work * solves, bed=bed)
 
 
 def too_big(est: Estimate, limit: float | None = None):
