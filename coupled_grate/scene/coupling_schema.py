@@ -28,7 +28,9 @@ class CouplingSection:
                              doc="under-relaxation of the bed's gas (its mass, species and enthalpy flows; 1: none)")
     tolerance: float = param(1e-3, unit="-", lo=1e-12, hi=1.0,
                              doc="iterated: the interval converges when no exchanged field changes by more "
-                                 "than this (relative, between two iterations)")
+                                 "than this (relative, between two iterations); keep it above the freeboard's "
+                                 "reach: a march to freeboard.march.tolerance 1e-3 leaves the exchange changing "
+                                 "by 1e-4 to 1e-3 between iterations however many are taken")
     max_iterations: int = param(30, lo=1, hi=10_000, doc="iterated: iterations per interval before a clear stop")
     steady_window: int = param(0, lo=0, hi=10_000,
                                doc="intervals averaged for the steady test (0: no steady stop, run to time.end)")
