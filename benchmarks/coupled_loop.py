@@ -1,6 +1,7 @@
 """The coupled loop's error against its cost: the coupling interval and the flux's relaxation.
 
     python benchmarks/coupled_loop.py sweep [T_END] [FIGURE]   # tiny lab rig, intervals x relaxations
+    python benchmarks/coupled_loop.py one INTERVAL RELAX [T_END]  # one point of it (15 s: below)
     python benchmarks/coupled_loop.py lab RUN.h5 [RUN.h5 ...]  # the lab rig's runs: steady figures
 
 The tiny rig is lab_pellet_grate_coupled with a 20 x 10 continuum bed, a 5 x 10 freeboard (march
@@ -114,7 +115,12 @@ def lab(paths):
 
 
 if __name__ == "__main__":
-    if sys.argv[1] == "sweep":
+    if sys.argv[1] == "one":
+        interval, relax = float(sys.argv[2]), float(sys.argv[3])
+        wall, means, solves = run(float(sys.argv[4]) if len(sys.argv) > 4 else 2400.0, interval, relax)
+        print(f"interval {interval:g} s, relax_flux {relax:g}: " + ", ".join(f"{f} {v:.5g}" for f, v in zip(FIGURES, means))
+              + f"; {solves} solves, {wall:.1f} s wall")
+    elif sys.argv[1] == "sweep":
         sweep(float(sys.argv[2]) if len(sys.argv) > 2 else 2400.0, sys.argv[3] if len(sys.argv) > 3 else None)
     else:
         lab(sys.argv[2:])
