@@ -1,6 +1,6 @@
 """The coupled loop on the DEM beds (slow): the lab rig switched to the DEM (bed.model = "dem")
 and the dissertation's reverse-acting and roller grates under the WtE freeboard, each for a few
-short coupling intervals after the DEM's settling, the WtE furnace coarsened to 20 x 30 cells:
+short coupling intervals after the DEM's settling, the WtE furnace coarsened to 10 x 15 cells:
 - the coupled system's mass and the exchange's gas close to round-off: each interval ends on a
   whole conversion step (loop._bed_end), so its mean gas is exactly what the bed released in it;
 - the elements to the freeboard's march tolerance (1e-3 relative change per residence time), the
@@ -14,8 +14,8 @@ import pytest
 from coupled_grate.scene.build import build_coupled
 from tests.conftest import scene
 
-WTE = dict(time__end=6.0, coupling__ignition=4.0, coupling__interval=1.0, freeboard__furnace__nx=20,
-           freeboard__furnace__ny=30)
+WTE = dict(time__end=6.0, coupling__ignition=4.0, coupling__interval=1.0, freeboard__furnace__nx=10,
+           freeboard__furnace__ny=15)
 CASES = {"lab_dem": ("lab_pellet_grate_coupled", dict(bed__model='"dem"', time__end=12.0, coupling__ignition=4.0,
                                                      coupling__interval=2.0)),
          "reverse_acting": ("reverse_acting_grate_coupled", WTE),
