@@ -10,7 +10,8 @@ exchange segments, 30 s intervals after a 120 s igniter):
   in a worker process; a worker killed mid-run stops the run at once, back at its last complete
   exchange, from which a new worker continues it to the same end;
 - the iterated scheme converges in an interval, and its converged exchange does not depend on
-  the flux's under-relaxation beyond the tolerance's reach."""
+  the flux's under-relaxation beyond the tolerance's reach; asked for a tolerance below the
+  freeboard march's floor, it stops saying so."""
 from __future__ import annotations
 
 import numpy as np
@@ -130,6 +131,18 @@ def test_the_iterated_scheme_converges_whatever_the_relaxation(relax):
         test_the_iterated_scheme_converges_whatever_the_relaxation.q = q
     else:                                                     # the same fixed point, to the tolerance's reach
         assert np.allclose(q, test_the_iterated_scheme_converges_whatever_the_relaxation.q, rtol=2e-3)
+
+
+def test_an_exchange_that_cannot_reach_its_tolerance_stops_clearly():
+    """The freeboard's march to a relative change of 1e-3 leaves the exchange a floor of about
+    1e-4 between iterations (docs/validation.md): 1e-9 cannot be reached, and the loop says so
+    after its iterations, naming the field and the setting to change, instead of running on."""
+    from coupled_grate.core.diagnostics import NumericalFailure
+    model = tiny(coupling__scheme='"iterated"', coupling__tolerance=1e-9, coupling__max_iterations=2,
+                 coupling__ignition=30.0, time__end=60.0)
+    with pytest.raises(NumericalFailure, match=r"did not converge in the interval ending at t = 60 s: after 2 "
+                                               r"iterations the exchange still changes by .*raise coupling.max_iterations"):
+        model.advance(60.0)
 
 
 def test_the_command_line_runs_plots_and_restarts_a_coupled_scene(write_scene, tmp_path):
