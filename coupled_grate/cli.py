@@ -1,7 +1,8 @@
-"""coupled-grate: run | check | plot | mixing | scenes | worker.
+"""coupled-grate: run | check | plot | mixing | scenes | worker | sweep.
 
 Exit codes: 0 success; 2 bad input (one line naming the file, the key and what is allowed);
-1 numerical failure (what diverged, where, and the last checkpoint kept).
+1 numerical failure (what diverged, where, and the last checkpoint kept), or a sweep with a
+failed case.
 """
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ def _parser():
     for q in (r, c):
         q.add_argument("--set", action="append", metavar="KEY=VALUE", default=[],
                        help="change a scene key first (repeatable): --set bed.model=continuum --set time.end=60")
-    pl = sub.add_parser("plot", help="write PNG figures of a run file")
+    pl = sub.add_parser("plot", help="write PNG figures of a run file (or a sweep's folder or results.h5)")
     pl.add_argument("run")
     pl.add_argument("--out", help="folder for the figures (default: <run>_plots)")
     m = sub.add_parser("mixing", help="mixing measures and residence times of a DEM run file")
@@ -31,7 +32,17 @@ def _parser():
     m.add_argument("--from", dest="t1", type=float, help="first time of the window [s] (default: the first record)")
     m.add_argument("--to", dest="t2", type=float, help="last time of the window [s] (default: the last record)")
     m.add_argument("--out", help="HDF5 file for the arrays (default: <run>_mixing.h5)")
-    sub.add_parser("scenes", help="list the embedded scenes")
+    sub.add_parser("scenes", help="list the embedded scenes and sweeps")
+    sw = sub.add_parser("sweep", help="run a sweep file's cases (a base scene, the keys to vary, the outputs)")
+    sw.add_argument("sweep", help="sweep TOML file or embedded sweep name")
+    sw.add_argument("--out", help="the sweep's folder (default: the sweep's name); a rerun skips its finished cases")
+    sw.add_argument("--workers", type=int, help="worker processes (default 2; 1: in this process)")
+    sw.add_argument("--scheduler", help="a Dask scheduler's address (tcp://host:port): the cases run on its workers")
+    sw.add_argument("--cluster", action="store_true", help="start a Dask LocalCluster of --workers processes")
+    sw.add_argument("--host", default="127.0.0.1", help="the LocalCluster's address (default: loopback)")
+    sw.add_argument("--retry-failed", action="store_true", help="run the failed and crashed cases again")
+    sw.add_argument("--check", action="store_true", help="validate every case's scene and stop")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
     w = sub.add_parser("worker", help="solve a coupled run's freeboard in this process (coupling.freeboard = "
                                       "'worker' or 'external'); the bed runs in `coupled-grate run`")
     w.add_argument("side", choices=["freeboard"], help="the side this process takes")
@@ -103,7 +114,33 @@ def _cmd_scenes(args):
     for name in sorted(embedded_scenes()):
         s = resolve_scene(name).scene.scene
         print(f"{name:28s} {s.description.splitlines()[0] if s.description else ''}")
+    from .sweep.spec import embedded_sweeps, load_sweep
+    for name in sorted(embedded_sweeps()):
+        s = load_sweep(name)
+        print(f"{name:28s} (sweep) {s.description.splitlines()[0] if s.description else ''}")
     return 0
+
+
+def _cmd_sweep(args):
+    from .sweep import backend_for, load_sweep, run_sweep
+    from .sweep.cases import make_cases, validate
+    if args.workers is not None and args.workers < 1:
+        from .core.diagnostics import InputError
+        raise InputError(f"--workers: got {args.workers}: give 1 or more")
+    spec = load_sweep(args.sweep)
+    if args.check:
+        cases = make_cases(spec)
+        if not spec.function:
+            validate(spec, cases)
+        print(f"{spec.path}: ok: sweep '{spec.name}', {spec.design} design, {len(cases)} cases over "
+              f"{', '.join(spec.keys)}" + (f" of scene {spec.scene}" if spec.scene else f" of {spec.function}")
+              + f"; outputs {', '.join(spec.outputs)}")
+        return 0
+    backend = backend_for(workers=args.workers, scheduler=args.scheduler, cluster=args.cluster,
+                          threads=spec.threads, host=args.host)
+    result = run_sweep(spec, folder=args.out, backend=backend, retry_failed=args.retry_failed,
+                       progress=not args.quiet)
+    return 0 if result.table.ok().all() else 1
 
 
 def _cmd_run(args):
@@ -149,7 +186,7 @@ def main(argv=None):
     from .scene.load import SceneError
     try:
         return {"run": _cmd_run, "check": _cmd_check, "plot": _cmd_plot, "mixing": _cmd_mixing,
-                "scenes": _cmd_scenes, "worker": _cmd_worker}[args.command](args)
+                "scenes": _cmd_scenes, "worker": _cmd_worker, "sweep": _cmd_sweep}[args.command](args)
     except (SceneError, InputError) as e:
         print(e, file=sys.stderr)              # "FILE: key: what is allowed", one line
         return 2

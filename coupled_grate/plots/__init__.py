@@ -2,7 +2,7 @@
 
 Each figure family is a module (profiles, balance, velocity, fields; particles for DEM runs;
 burning for beds that convert; particle for single particles; freeboard for freeboard runs; a
-coupled run: its bed's and its freeboard's, and coupling's); matplotlib is imported only
+coupled run: its bed's and its freeboard's, and coupling's; a sweep's results: sweep); matplotlib is imported only
 when a figure is drawn, on the Agg backend.
 """
 from __future__ import annotations
@@ -57,12 +57,28 @@ def _figures(run):
     ]
 
 
+def _is_sweep(path) -> bool:
+    import h5py
+    try:
+        with h5py.File(path, "r") as f:
+            return f.attrs.get("kind") == "sweep"
+    except OSError:
+        return False
+
+
 def plot_run(run_path, out_dir) -> list[Path]:
-    """Write the figures that suit the run file `run_path` into `out_dir` (created if needed) and
-    return their paths in a stable order. InputError if `run_path` is not a run file."""
+    """Write the figures that suit the run file `run_path` (or a sweep's results.h5 or folder)
+    into `out_dir` (created if needed) and return their paths in a stable order. InputError if
+    `run_path` is not a run file."""
     from ..output.read import read_run
-    run = read_run(run_path)
     out_dir = Path(out_dir)
+    if Path(run_path).is_dir():                      # a sweep's folder: its results table
+        run_path = Path(run_path) / "results.h5"
+    if _is_sweep(run_path):
+        from .sweep import plot_sweep
+        out_dir.mkdir(parents=True, exist_ok=True)
+        return plot_sweep(run_path, out_dir)
+    run = read_run(run_path)
     out_dir.mkdir(parents=True, exist_ok=True)
     return [plot(run, out_dir) for plot, applies in _figures(run) if applies]
 

@@ -1,0 +1,138 @@
+"""`coupled-grate sweep SWEEP.toml`: every case of a sweep run on a backend, resumably.
+
+The folder (default: the sweep's name) holds runs/case_NNNNN.h5 (each case's run file, its log
+beside it), journal.jsonl (every outcome as it ends), results.h5 / results.csv (the table) and,
+for a Morris or Sobol design, the sensitivity indices in results.h5's /analysis. A rerun skips
+the cases the journal has (failed or crashed ones too, unless `retry_failed`).
+"""
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+from .cases import make_cases, validate
+from .evaluate import FunctionCase, SceneCase
+from .results import Journal, record, table, write_tables
+
+WRITE_EVERY = 2.0      # [s] at most this often the tables are rewritten while cases end (and at the end)
+
+
+@dataclasses.dataclass
+class SweepRun:
+    """What a sweep did: its folder, the table, the cases run now / skipped as done, and the
+    analysis (sensitivity indices) when its design has one."""
+    folder: Path
+    table: object
+    ran: int
+    skipped: int
+    seconds: float
+    analysis: dict
+
+
+def backend_for(workers=None, scheduler=None, cluster=False, threads=1, host="127.0.0.1"):
+    """The backend the command line's options name: --scheduler ADDRESS or --cluster (Dask),
+    --workers 1 (serial), else a process pool of --workers (default 2)."""
+    from .backends import Dask, Processes, Serial
+    if scheduler or cluster:
+        return Dask(scheduler=scheduler, workers=workers or 2, threads=threads, host=host)
+    if workers == 1:
+        return Serial()
+    return Processes(workers=workers or 2, threads=threads)
+
+
+def run_sweep(spec, *, folder=None, backend=None, retry_failed=False, progress=True, function=None,
+              validate_scenes=True, out=sys.stdout) -> SweepRun:
+    """Run the sweep `spec` (sweep.spec.SweepSpec). function: a callable or a registered name
+    (sensitivity.FUNCTIONS) of the case's values to call instead of running the scene (the API's
+    analytic cases). Raises SceneError for a bad case before anything runs."""
+    from .sensitivity import analyse
+    t0 = time.perf_counter()
+    function = function if function is not None else (spec.function or None)
+    cases = make_cases(spec, None if function is None else
+                       f"function {function if isinstance(function, str) else function.__qualname__}")
+    if function is None and validate_scenes:
+        validate(spec, cases)
+    folder = Path(folder or spec.name)
+    runs = folder / "runs"
+    runs.mkdir(parents=True, exist_ok=True)
+    journal = Journal(folder)
+    records = journal.load()
+    todo = [c for c in cases if c.key not in records or (retry_failed and records[c.key]["status"] != "ok")]
+    work = FunctionCase(function) if function is not None else SceneCase(spec.scene, spec.outputs, spec.threads)
+    tasks = [(c, (work, c.key, c.changes(spec), c.values, str(runs / f"case_{c.index:05d}.h5"))) for c in todo]
+    backend = backend or backend_for()
+    state = {"running": 0, "done": 0, "failed": 0, "written": time.perf_counter()}
+    bar = _bar(len(cases), len(cases) - len(todo), spec.name, progress)
+
+    def started(case):
+        state["running"] += 1
+        _postfix(bar, state)
+
+    def done(case, outcome):
+        records[case.key] = r = record(case, outcome)
+        journal.append(r)
+        state["running"] -= 1
+        state["done" if outcome.status == "ok" else "failed"] += 1
+        if outcome.status != "ok":
+            bar.write(f"case {case.index} {outcome.status}: {outcome.error}")
+        bar.update(1)
+        _postfix(bar, state)
+        if time.perf_counter() - state["written"] > WRITE_EVERY:
+            write_tables(folder, table(spec, cases, records))
+            state["written"] = time.perf_counter()
+
+    try:
+        if tasks:
+            backend.run(tasks, started, done)
+    finally:
+        bar.close()
+        t = table(spec, cases, records)
+        write_tables(folder, t)
+    t.analysis = analyse(spec, t) if len(t.index) == len(cases) else {}
+    if t.analysis:
+        write_tables(folder, t)
+    result = SweepRun(folder, t, len(todo), len(cases) - len(todo), time.perf_counter() - t0, t.analysis)
+    if out is not None:
+        print(summary(spec, result, backend), file=out)
+    return result
+
+
+def _bar(total, initial, name, enabled):
+    from tqdm import tqdm
+    return tqdm(total=total, initial=initial, desc=name, unit="case", disable=not enabled, dynamic_ncols=True)
+
+
+def _postfix(bar, state):
+    bar.set_postfix_str(f"ok {state['done']}, failed {state['failed']}, running {state['running']}", refresh=False)
+
+
+def summary(spec, result: SweepRun, backend) -> str:
+    """The sweep's end: its cases and where they are, each output's range over the cases that
+    ran, the failures by case, and the analysis."""
+    import numpy as np
+    t = result.table
+    ok = t.ok()
+    lines = [f"{result.folder}: sweep '{spec.name}' ({spec.design}, {len(spec.keys)} keys, "
+             f"{t.attrs['cases']} cases): {int(ok.sum())} ok, {int((~ok).sum())} failed or crashed; "
+             f"ran {result.ran} now on {backend.name}, {result.skipped} already done; {result.seconds:.1f} s",
+             f"  results {result.folder / 'results.h5'} and results.csv"]
+    width = max(len(n) for n in t.outputs_names) if t.outputs_names else 8
+    if ok.any():
+        lines.append(f"  {'output':{width}s}  {'min':>11s} {'median':>11s} {'max':>11s}")
+        for n in t.outputs_names:
+            v = t.outputs[n][ok]
+            v = v[np.isfinite(v)]
+            if len(v):
+                lines.append(f"  {n:{width}s}  {v.min():11.5g} {np.median(v):11.5g} {v.max():11.5g}")
+            else:
+                lines.append(f"  {n:{width}s}  (no finite value)")
+    for i in np.flatnonzero(~ok)[:20]:
+        lines.append(f"  case {t.index[i]} {t.status[i]}: {t.error[i]}")
+    if (~ok).sum() > 20:
+        lines.append(f"  ... {(~ok).sum() - 20} more failures in results.csv")
+    if result.analysis:
+        from .sensitivity import report
+        lines.append(report(spec, result.analysis))
+    return "\n".join(lines)
