@@ -34,8 +34,10 @@ def tail_mean(run, name):
 
 def _front(name):
     def extract(run, arg):
-        return tail_mean(run, name)
-    extract.__doc__ = f"{name} [m]: the front along the grate (packed.FRONT_SHARE), mean of the last fifth"
+        x = np.asarray(_task(run, name), float)[_tail(run)]
+        return float(np.mean(np.where(x < 0.0, 0.0, x)))
+    extract.__doc__ = (f"{name} [m]: the front along the grate (packed.FRONT_SHARE), mean of the last fifth; a "
+                       "record with none of it left anywhere (-1) counts as a front at the grate's head, 0")
     return extract
 
 
@@ -115,6 +117,36 @@ def vertical_mixing(run, arg):
     return float(np.nanmean(M))
 
 
+def outflow_rate(run, arg):
+    """The solid leaving the grate [kg/s] over the run's last fifth (its cumulative out_mass)."""
+    t, out = run.time, np.asarray(_task(run, "out_mass"), float)
+    k = int(np.flatnonzero(_tail(run))[0])
+    if t[-1] <= t[k]:
+        raise KeyError(f"{run.path}: one record only: no outflow rate")
+    return float((out[-1] - out[k]) / (t[-1] - t[k]))
+
+
+def holdup_time(run, arg):
+    """The bed's mean residence time by Little's law [s]: the solid on the grate over the solid
+    leaving it per second, both over the run's last fifth (a steady throughput's mean residence
+    time, from runs too short for the particles fed to leave); inf when nothing leaves."""
+    rate = outflow_rate(run, arg)
+    return bed_mass(run, arg) / rate if rate > 0.0 else float("inf")
+
+
+def mixing_parameter(run, arg):
+    """The mixing parameter p (dissertation Eq. 4-19) averaged along the grate and over the run's
+    last fifth [m/s] (DEM)."""
+    return float(np.nanmean(np.asarray(_task(run, "p"), float)[_tail(run)]))
+
+
+def segregation(run, arg):
+    """The smallest size class's mean normalised depth D^L less the largest's (Eq. 4-27), over
+    the run's last fifth [-] (DEM): > 0 where the small particles sink below the large."""
+    depth = np.asarray(_task(run, "class_depth"), float)[_tail(run)]
+    return float(np.nanmean(depth[:, 0]) - np.nanmean(depth[:, -1]))
+
+
 def cycles_to_balance(run, arg):
     """The first vibration cycle (1-based) whose solid out reaches the solid fed in it (Sousa &
     Azevedo's Fig. 8: inlet minus outlet per cycle falls to zero); nan if none does."""
@@ -139,7 +171,8 @@ def cycle_imbalance(run, arg):
 EXTRACTORS = {"x_dried": _front("x_dried"), "x_pyrolysed": _front("x_pyrolysed"), "x_burnt": _front("x_burnt"),
               "exit_T": exit_T, "exit_X": exit_X, "exit_X_dry": exit_X_dry, "T_max": T_max,
               "unburnt_fraction": unburnt_fraction, "bed_mass": bed_mass, "residence_time": residence_time,
-              "vertical_mixing": vertical_mixing, "cycles_to_balance": cycles_to_balance,
+              "vertical_mixing": vertical_mixing, "outflow_rate": outflow_rate, "holdup_time": holdup_time,
+              "mixing_parameter": mixing_parameter, "segregation": segregation, "cycles_to_balance": cycles_to_balance,
               "cycle_imbalance": cycle_imbalance}
 NEEDS_ARGUMENT = ("exit_X", "exit_X_dry")
 DRIVER = ("wall_time", "failed")

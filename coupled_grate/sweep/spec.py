@@ -64,7 +64,7 @@ class Vary:
 
     def value(self, x: float):
         """The scene value of a point x of `bounds()`."""
-        v = 10.0 ** x if self.scale == "log" else float(x)
+        v = 10.0 ** float(x) if self.scale == "log" else float(x)
         return int(round(v)) if self.integer else v
 
     def grid_values(self) -> list:
@@ -154,7 +154,10 @@ def _vary(path, i, table, design) -> Vary:
 
 
 def _literal(path, key, value) -> str:
+    import numpy as np
     from ..scene.edit import toml_literal
+    if isinstance(value, np.generic):
+        value = value.item()
     if isinstance(value, str):
         return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
     if isinstance(value, (int, float, bool, list)):

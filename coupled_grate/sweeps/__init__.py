@@ -1,0 +1,1 @@
+"""Embedded sweep files (coupled-grate sweep NAME)."""

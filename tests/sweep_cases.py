@@ -1,0 +1,27 @@
+"""Python functions of a case's values for the sweep tests: they run in the driver's workers
+(spawned processes import this module; Dask's get it by value)."""
+from __future__ import annotations
+
+import ctypes
+import time
+
+
+def quadratic(values):
+    """f = x^2 + 3 y."""
+    return {"f": values["x"] ** 2 + 3.0 * values.get("y", 0.0)}
+
+
+def misbehaving(values):
+    """x = 2 raises, x = 3 segfaults (reads address 0), the others give f = x."""
+    x = values["x"]
+    if x == 2:
+        raise ValueError("case two raises")
+    if x == 3:
+        ctypes.string_at(0)
+    return {"f": float(x)}
+
+
+def slow(values):
+    """f = x after 0.3 s."""
+    time.sleep(0.3)
+    return {"f": float(values["x"])}
