@@ -126,8 +126,10 @@ class Processes:
 
 class Dask:
     """The cases as tasks of a Dask cluster: `scheduler` its address (its workers must have
-    coupled_grate installed), or a LocalCluster of `workers` single-threaded worker processes
-    started here, bound to `host` (loopback unless told otherwise) and closed at the end."""
+    coupled_grate installed; its own configuration sets the retries: allowed-failures = 1 and
+    worker-saturation = 1.0 give what the LocalCluster here does), or a LocalCluster of `workers`
+    single-threaded worker processes started here, bound to `host` (loopback unless told
+    otherwise) and closed at the end."""
     name = "dask"
 
     def __init__(self, scheduler: str | None = None, workers: int = 2, threads: int = 1, attempts: int = 2,
@@ -140,7 +142,10 @@ class Dask:
         import dask
         from distributed import Client, LocalCluster, as_completed
         from distributed.scheduler import KilledWorker
+        # one case per worker thread at a time (saturation 1.0; Dask's default 1.1 queues a second):
+        # a worker that dies then takes down, and is blamed for, its own case only
         with dask.config.set({"distributed.scheduler.allowed-failures": self.attempts - 1,
+                              "distributed.scheduler.worker-saturation": 1.0,
                               "distributed.worker.daemon": False}):
             cluster = None
             if self.scheduler is None:
