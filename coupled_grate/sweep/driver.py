@@ -42,6 +42,77 @@ def backend_for(workers=None, scheduler=None, cluster=False, threads=1, host="12
     return Processes(workers=workers or 2, threads=threads)
 
 
+def work_for(spec, function=None):
+    """What a worker does with a case of `spec`: call `function` (or spec.function), else run the scene."""
+    function = function if function is not None else (spec.function or None)
+    return FunctionCase(function) if function is not None else SceneCase(spec.scene, spec.outputs, spec.threads)
+
+
+def base_of(work) -> str | None:
+    """What a function's cases vary, for their keys (None: the base scene's text)."""
+    if isinstance(work, FunctionCase):
+        name = work.name
+        return f"function {name if isinstance(name, str) else name.__qualname__}"
+    return None
+
+
+class CaseRunner:
+    """Runs batches of a sweep's cases on a backend in `folder`: the cases its journal already
+    has are skipped (failed ones too unless retry_failed), each outcome is journaled as it ends,
+    and the table of every case it was given is rewritten as they end (at most every
+    WRITE_EVERY s) and after each batch. `records`: {case key: its journal record}."""
+
+    def __init__(self, spec, folder, backend, work, progress=True):
+        self.spec, self.folder, self.backend, self.work, self.progress = spec, Path(folder), backend, work, progress
+        (self.folder / "runs").mkdir(parents=True, exist_ok=True)
+        self.journal = Journal(self.folder)
+        self.records = self.journal.load()
+        self.cases, self._known = [], set()
+
+    def table(self):
+        return table(self.spec, self.cases, self.records)
+
+    def run(self, cases, retry_failed=False) -> int:
+        """Run what of `cases` is not done; the number run."""
+        for c in cases:
+            if (c.index, c.key) not in self._known:         # a design may hold a point twice (Morris)
+                self._known.add((c.index, c.key))
+                self.cases.append(c)
+        records, spec = self.records, self.spec
+        todo = [c for c in {c.key: c for c in cases}.values()
+                if c.key not in records or (retry_failed and records[c.key]["status"] != "ok")]
+        runs = self.folder / "runs"
+        tasks = [(c, (self.work, c.key, c.changes(spec), c.values, str(runs / f"case_{c.index:05d}.h5")))
+                 for c in todo]
+        state = {"running": 0, "done": 0, "failed": 0, "written": time.perf_counter()}
+        bar = _bar(len(todo), 0, spec.name, self.progress)
+
+        def started(case):
+            state["running"] += 1
+            _postfix(bar, state)
+
+        def done(case, outcome):
+            records[case.key] = r = record(case, outcome)
+            self.journal.append(r)
+            state["running"] -= 1
+            state["done" if outcome.status == "ok" else "failed"] += 1
+            if outcome.status != "ok":
+                bar.write(f"case {case.index} {outcome.status}: {outcome.error}")
+            bar.update(1)
+            _postfix(bar, state)
+            if time.perf_counter() - state["written"] > WRITE_EVERY:
+                write_tables(self.folder, self.table())
+                state["written"] = time.perf_counter()
+
+        try:
+            if tasks:
+                self.backend.run(tasks, started, done)
+        finally:
+            bar.close()
+            write_tables(self.folder, self.table())
+        return len(todo)
+
+
 def run_sweep(spec, *, folder=None, backend=None, retry_failed=False, progress=True, function=None,
               validate_scenes=True, out=sys.stdout) -> SweepRun:
     """Run the sweep `spec` (sweep.spec.SweepSpec). function: a callable or a registered name
@@ -49,51 +120,18 @@ def run_sweep(spec, *, folder=None, backend=None, retry_failed=False, progress=T
     analytic cases). Raises SceneError for a bad case before anything runs."""
     from .sensitivity import analyse
     t0 = time.perf_counter()
-    function = function if function is not None else (spec.function or None)
-    cases = make_cases(spec, None if function is None else
-                       f"function {function if isinstance(function, str) else function.__qualname__}")
-    if function is None and validate_scenes:
+    work = work_for(spec, function)
+    cases = make_cases(spec, base_of(work))
+    if isinstance(work, SceneCase) and validate_scenes:
         validate(spec, cases)
-    folder = Path(folder or spec.name)
-    runs = folder / "runs"
-    runs.mkdir(parents=True, exist_ok=True)
-    journal = Journal(folder)
-    records = journal.load()
-    todo = [c for c in cases if c.key not in records or (retry_failed and records[c.key]["status"] != "ok")]
-    work = FunctionCase(function) if function is not None else SceneCase(spec.scene, spec.outputs, spec.threads)
-    tasks = [(c, (work, c.key, c.changes(spec), c.values, str(runs / f"case_{c.index:05d}.h5"))) for c in todo]
     backend = backend or backend_for()
-    state = {"running": 0, "done": 0, "failed": 0, "written": time.perf_counter()}
-    bar = _bar(len(cases), len(cases) - len(todo), spec.name, progress)
-
-    def started(case):
-        state["running"] += 1
-        _postfix(bar, state)
-
-    def done(case, outcome):
-        records[case.key] = r = record(case, outcome)
-        journal.append(r)
-        state["running"] -= 1
-        state["done" if outcome.status == "ok" else "failed"] += 1
-        if outcome.status != "ok":
-            bar.write(f"case {case.index} {outcome.status}: {outcome.error}")
-        bar.update(1)
-        _postfix(bar, state)
-        if time.perf_counter() - state["written"] > WRITE_EVERY:
-            write_tables(folder, table(spec, cases, records))
-            state["written"] = time.perf_counter()
-
-    try:
-        if tasks:
-            backend.run(tasks, started, done)
-    finally:
-        bar.close()
-        t = table(spec, cases, records)
-        write_tables(folder, t)
-    t.analysis = analyse(spec, t) if len(t.index) == len(cases) else {}
+    runner = CaseRunner(spec, folder or spec.name, backend, work, progress)
+    ran = runner.run(cases, retry_failed)
+    t = runner.table()
+    t.analysis = analyse(spec, t) if len(t.index) == len(cases) else {}     # an interrupted sweep: none
     if t.analysis:
-        write_tables(folder, t)
-    result = SweepRun(folder, t, len(todo), len(cases) - len(todo), time.perf_counter() - t0, t.analysis)
+        write_tables(runner.folder, t)
+    result = SweepRun(runner.folder, t, ran, len({c.key for c in cases}) - ran, time.perf_counter() - t0, t.analysis)
     if out is not None:
         print(summary(spec, result, backend), file=out)
     return result
