@@ -138,8 +138,13 @@ def _cmd_sweep(args):
         return 0
     backend = backend_for(workers=args.workers, scheduler=args.scheduler, cluster=args.cluster,
                           threads=spec.threads, host=args.host)
-    result = run_sweep(spec, folder=args.out, backend=backend, retry_failed=args.retry_failed,
-                       progress=not args.quiet)
+    from .sweep.driver import SweepStopped
+    try:
+        result = run_sweep(spec, folder=args.out, backend=backend, retry_failed=args.retry_failed,
+                           progress=not args.quiet)
+    except SweepStopped as e:
+        print(e, file=sys.stderr)
+        return e.exit_code
     return 0 if result.table.ok().all() else 1
 
 

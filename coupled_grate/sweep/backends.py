@@ -7,8 +7,11 @@ A worker process that dies in a case (a segfault, the out-of-memory killer, a ki
 only: it is run again on another worker (`attempts` tries in all, Dask's allowed-failures), and
 after the last it is recorded as crashed with the exit signal; the other cases go on.
 
-Every backend's run(tasks, started, done) calls started(case) when a case starts on a worker and
-done(case, outcome) when it ends, in the driver's process.
+Every backend's run(tasks, started, done, stop) calls started(case) when a case starts on a
+worker and done(case, outcome) when it ends, in the driver's process, and ends early, dropping the
+cases still running (they run again next time), once stop() is true (a signal to the driver).
+A case interrupted by a signal to its worker is not a result: it runs again (a try, as a lost
+worker's case).
 """
 from __future__ import annotations
 
@@ -38,10 +41,15 @@ class Serial:
     the cases finished before it)."""
     name = "serial"
 
-    def run(self, tasks, started, done):
+    def run(self, tasks, started, done, stop=lambda: False):
         for case, args in tasks:
             started(case)
-            done(case, evaluate(*args))
+            outcome = evaluate(*args)
+            if outcome.status == "interrupted":       # the signal reached the run: on to the driver's handler
+                signal.raise_signal(int(outcome.outputs["signal"]))
+            if stop():
+                return
+            done(case, outcome)
 
 
 def _worker_main(conn, threads):
@@ -73,14 +81,14 @@ class Processes:
         child.close()
         return {"process": p, "conn": parent, "task": None}
 
-    def run(self, tasks, started, done):
+    def run(self, tasks, started, done, stop=lambda: False):
         import multiprocessing as mp
         from multiprocessing.connection import wait
         ctx = mp.get_context("spawn")
         queue, tries = collections.deque(tasks), collections.Counter()
         pool = []
         try:
-            while queue or any(w["task"] for w in pool):
+            while (queue or any(w["task"] for w in pool)) and not stop():
                 busy = sum(w["task"] is not None for w in pool)
                 while len(pool) < min(self.workers, busy + len(queue)):
                     pool.append(self._start(ctx))
@@ -90,17 +98,20 @@ class Processes:
                         w["conn"].send(w["task"][1])
                         started(w["task"][0])
                 busy = [w for w in pool if w["task"]]
-                ready = set(wait([w["conn"] for w in busy] + [w["process"].sentinel for w in busy]))
+                ready = set(wait([w["conn"] for w in busy] + [w["process"].sentinel for w in busy], timeout=0.5))
                 for w in busy:
                     if w["conn"] in ready or w["conn"].poll():
                         try:
                             outcome = w["conn"].recv()
                         except (EOFError, ConnectionError):
                             outcome = None
-                        if outcome is not None:
+                        if outcome is not None and outcome.status != "interrupted":
                             task, w["task"] = w["task"], None
                             done(task[0], outcome)
                             continue
+                        if outcome is not None:          # a signal to the worker: retired, its case again
+                            w["process"].kill()
+                            w["process"].join()
                     if w["process"].sentinel in ready or not w["process"].is_alive():
                         w["process"].join()
                         task, w["task"] = w["task"], None
@@ -113,6 +124,8 @@ class Processes:
                             done(task[0], _crashed(task, f"{how}, on each of {self.attempts} tries"))
         finally:
             for w in pool:
+                if w["task"] is not None:                # stopped early: its case is dropped
+                    w["process"].kill()
                 try:
                     w["conn"].send(None)
                 except (OSError, ValueError):
@@ -136,7 +149,7 @@ class Dask:
                  host: str = "127.0.0.1"):
         self.scheduler, self.workers, self.threads, self.attempts, self.host = scheduler, workers, threads, attempts, host
 
-    def run(self, tasks, started, done):
+    def run(self, tasks, started, done, stop=lambda: False):
         import uuid
 
         import dask
@@ -160,6 +173,8 @@ class Dask:
                     futures[client.submit(evaluate, *args, key=f"case-{case.key}-{run}", pure=False)] = (case, args)
                     started(case)
                 for future in as_completed(list(futures)):
+                    if stop():
+                        break
                     case, args = futures[future]
                     try:
                         outcome = future.result()
@@ -168,7 +183,8 @@ class Dask:
                                                          f"tries (Dask: {e})")
                     except Exception as e:               # the cluster's own failure, reported per case
                         outcome = Outcome(case.key, "crashed", {}, f"Dask: {type(e).__name__}: {e}")
-                    done(case, outcome)
+                    if outcome.status != "interrupted":  # (a signal to a Dask worker: it runs next time)
+                        done(case, outcome)
             finally:
                 client.close()
                 if cluster is not None:

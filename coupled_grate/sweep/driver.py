@@ -19,6 +19,14 @@ from .results import Journal, record, table, write_tables
 WRITE_EVERY = 2.0      # [s] at most this often the tables are rewritten while cases end (and at the end)
 
 
+class SweepStopped(Exception):
+    """A sweep stopped by SIGTERM / SIGINT; `exit_code` 128 + the signal's number."""
+
+    def __init__(self, signals, message):
+        super().__init__(message)
+        self.exit_code = signals.exit_code
+
+
 @dataclasses.dataclass
 class SweepRun:
     """What a sweep did: its folder, the table, the cases run now / skipped as done, and the
@@ -104,9 +112,12 @@ class CaseRunner:
                 write_tables(self.folder, self.table())
                 state["written"] = time.perf_counter()
 
+        from ..core.interrupt import StopOnSignal
         try:
-            if tasks:
-                self.backend.run(tasks, started, done)
+            with StopOnSignal("stopping the sweep: the cases running now run again next time") as signals:
+                self.signals = signals
+                if tasks:
+                    self.backend.run(tasks, started, done, lambda: signals.requested)
         finally:
             bar.close()
             write_tables(self.folder, self.table())
@@ -128,6 +139,10 @@ def run_sweep(spec, *, folder=None, backend=None, retry_failed=False, progress=T
     runner = CaseRunner(spec, folder or spec.name, backend, work, progress)
     ran = runner.run(cases, retry_failed)
     t = runner.table()
+    if runner.signals.requested:
+        raise SweepStopped(runner.signals, f"{runner.folder}: sweep '{spec.name}' stopped by {runner.signals.name}: "
+                           f"{sum(c.key in runner.records for c in cases)} of {len(cases)} cases done and kept; "
+                           "run the same command again to go on")
     t.analysis = analyse(spec, t) if len(t.index) == len(cases) else {}     # an interrupted sweep: none
     if t.analysis:
         write_tables(runner.folder, t)

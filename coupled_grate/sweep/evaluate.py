@@ -10,9 +10,14 @@ import time
 from pathlib import Path
 
 
+class Interrupted(Exception):
+    """A case's run stopped by a signal (its number the argument): not a result; it runs again."""
+
+
 @dataclasses.dataclass(frozen=True)
 class Outcome:
-    """A case's result: status "ok" | "failed" | "crashed", outputs {name: float}, the error's
+    """A case's result: status "ok" | "failed" | "crashed" (or "interrupted": no result, the
+    case is not recorded and runs again), outputs {name: float}, the error's
     last line (and traceback for a Python error), the case's wall time [s] and who ran it."""
     key: str
     status: str
@@ -48,8 +53,8 @@ class SceneCase:
                 contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
             code = run_scene(self.scene, out=run_file, progress=False, changes=changes,
                              command=f"coupled-grate sweep (case {key})")
-        if code != 0:
-            raise RuntimeError(f"the run stopped with exit code {code} (signal {code - 128})")
+        if code != 0:                   # run_scene returns 128 + the signal's number when one stopped it
+            raise Interrupted(code - 128)
         return extract(self.outputs, read_run(run_file))
 
 
@@ -76,6 +81,9 @@ def evaluate(work, key, changes, values, run_file, worker="") -> Outcome:
         outputs = work(key, changes, values, run_file)
         outputs = {k: float(v) for k, v in outputs.items()}
         return Outcome(key, "ok", outputs, "", time.perf_counter() - t0, worker)
+    except Interrupted as e:                      # outputs {"signal": its number}
+        return Outcome(key, "interrupted", {"signal": float(e.args[0])}, f"stopped by signal {e.args[0]}",
+                       time.perf_counter() - t0, worker)
     except Exception as e:                        # the case failed; the sweep goes on (and says so)
         return Outcome(key, "failed", {}, f"{type(e).__name__}: {' '.join(str(e).split())}",
                        time.perf_counter() - t0, worker)

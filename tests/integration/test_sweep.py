@@ -126,3 +126,30 @@ def test_the_command_line_runs_a_sweep_summarises_and_plots_it(tmp_path):
     r = run_cli("plot", tmp_path / "g", "--out", tmp_path / "figs")
     assert r.returncode == 0, r.stderr
     assert {p.name for p in (tmp_path / "figs").iterdir()} == {"sweep_responses.png", "sweep_sensitivity.png"}
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_signal_stops_the_sweep_and_the_same_command_goes_on(tmp_path, workers):
+    """SIGTERM to `coupled-grate sweep` (in this process or on a pool): it stops (exit 143)
+    saying so, the cases it had finished kept, the ones running not recorded as failures; the
+    same command again runs the rest."""
+    path = tmp_path / "s.toml"
+    path.write_text(SOUSA.replace('"time.end" = 4.0', '"time.end" = 30.0'))
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    cmd = [sys.executable, "-m", "coupled_grate.cli", "sweep", str(path), "--out", str(tmp_path / "o"), "--quiet",
+           "--workers", str(workers)]
+    p = subprocess.Popen(cmd, env=env, cwd=ROOT, stderr=subprocess.PIPE, text=True)
+    journal = tmp_path / "o" / "journal.jsonl"
+    deadline = time.time() + 300
+    while time.time() < deadline and (not journal.exists() or not journal.read_text().strip()):
+        time.sleep(0.05)
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 143, err
+    assert "stopped by SIGTERM" in err and "run the same command again" in err
+    first = [json.loads(x) for x in journal.read_text().splitlines()]
+    assert 1 <= len(first) < 4 and all(r["status"] == "ok" for r in first)
+    r = subprocess.run(cmd, env=env, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    keys = [json.loads(x)["key"] for x in journal.read_text().splitlines()]
+    assert len(keys) == 4 and len(set(keys)) == 4
