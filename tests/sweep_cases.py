@@ -25,3 +25,9 @@ def slow(values):
     """f = x after 0.3 s."""
     time.sleep(0.3)
     return {"f": float(values["x"])}
+
+
+def observations(values):
+    """Three linear observations of two parameters: p1 + p2, p1 - p2, 2 p1 + p2."""
+    p1, p2 = values["p1"], values["p2"]
+    return {"y1": p1 + p2, "y2": p1 - p2, "y3": 2.0 * p1 + p2}

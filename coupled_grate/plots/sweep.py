@@ -74,6 +74,6 @@ def plot_sweep(path, out_dir) -> list:
     from ..sweep.results import read_table
     table = read_table(path)
     figures = [plot_responses(table, out_dir)]
-    if table.analysis:
+    if table.analysis and "calibration" not in table.analysis:
         figures.append(plot_sensitivity(table, out_dir))
     return figures

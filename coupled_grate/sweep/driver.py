@@ -37,6 +37,7 @@ class SweepRun:
     skipped: int
     seconds: float
     analysis: dict
+    calibration: object = None
 
 
 def backend_for(workers=None, scheduler=None, cluster=False, threads=1, host="127.0.0.1"):
@@ -70,8 +71,9 @@ class CaseRunner:
     and the table of every case it was given is rewritten as they end (at most every
     WRITE_EVERY s) and after each batch. `records`: {case key: its journal record}."""
 
-    def __init__(self, spec, folder, backend, work, progress=True):
+    def __init__(self, spec, folder, backend, work, progress=True, base_text=None):
         self.spec, self.folder, self.backend, self.work, self.progress = spec, Path(folder), backend, work, progress
+        self.base_text, self.signals = base_text, None
         (self.folder / "runs").mkdir(parents=True, exist_ok=True)
         self.journal = Journal(self.folder)
         self.records = self.journal.load()
@@ -79,6 +81,11 @@ class CaseRunner:
 
     def table(self):
         return table(self.spec, self.cases, self.records)
+
+    @property
+    def stopped(self) -> bool:
+        """A signal stopped the last batch."""
+        return self.signals is not None and self.signals.requested
 
     def run(self, cases, retry_failed=False) -> int:
         """Run what of `cases` is not done; the number run."""
@@ -132,23 +139,54 @@ def run_sweep(spec, *, folder=None, backend=None, retry_failed=False, progress=T
     from .sensitivity import analyse
     t0 = time.perf_counter()
     work = work_for(spec, function)
+    backend = backend or backend_for()
+    if spec.design == "calibration":
+        return _run_calibration(spec, work, folder, backend, progress, validate_scenes, out, t0)
     cases = make_cases(spec, base_of(work))
     if isinstance(work, SceneCase) and validate_scenes:
         validate(spec, cases)
-    backend = backend or backend_for()
     runner = CaseRunner(spec, folder or spec.name, backend, work, progress)
     ran = runner.run(cases, retry_failed)
     t = runner.table()
-    if runner.signals.requested:
-        raise SweepStopped(runner.signals, f"{runner.folder}: sweep '{spec.name}' stopped by {runner.signals.name}: "
-                           f"{sum(c.key in runner.records for c in cases)} of {len(cases)} cases done and kept; "
-                           "run the same command again to go on")
+    if runner.stopped:
+        raise _stopped(runner, spec, sum(c.key in runner.records for c in cases), len(cases))
     t.analysis = analyse(spec, t) if len(t.index) == len(cases) else {}     # an interrupted sweep: none
     if t.analysis:
         write_tables(runner.folder, t)
     result = SweepRun(runner.folder, t, ran, len({c.key for c in cases}) - ran, time.perf_counter() - t0, t.analysis)
     if out is not None:
         print(summary(spec, result, backend), file=out)
+    return result
+
+
+def _stopped(runner, spec, done, total):
+    return SweepStopped(runner.signals, f"{runner.folder}: sweep '{spec.name}' stopped by {runner.signals.name}: "
+                                        f"{done} of {total} cases done and kept; run the same command again to go on")
+
+
+def _run_calibration(spec, work, folder, backend, progress, validate_scenes, out, t0):
+    """A calibration design: its cases are the fit's evaluations (calibrate.py)."""
+    from ..scene.load import resolve_scene
+    from .calibrate import calibrate, report
+    from .cases import Case
+    base_text = base_of(work) or resolve_scene(spec.scene).text
+    if isinstance(work, SceneCase) and validate_scenes:          # the ranges' corners' scenes load
+        corners = [Case(i, {v.key: v.value(v.bounds()[i]) for v in spec.vary}, (), "") for i in (0, 1)]
+        validate(spec, corners)
+    runner = CaseRunner(spec, folder or spec.name, backend, work, progress, base_text)
+    try:
+        cal = calibrate(spec, runner, progress)
+    except KeyboardInterrupt:
+        if runner.stopped:
+            raise _stopped(runner, spec, len(runner.records), len(runner.cases)) from None
+        raise
+    t = runner.table()
+    t.analysis = {"calibration": cal.arrays()}
+    write_tables(runner.folder, t)
+    result = SweepRun(runner.folder, t, len(runner.cases), 0, time.perf_counter() - t0, t.analysis)
+    result.calibration = cal
+    if out is not None:
+        print(summary(spec, result, backend) + "\n" + report(spec, cal), file=out)
     return result
 
 
@@ -185,7 +223,7 @@ def summary(spec, result: SweepRun, backend) -> str:
         lines.append(f"  case {t.index[i]} {t.status[i]}: {t.error[i]}")
     if (~ok).sum() > 20:
         lines.append(f"  ... {(~ok).sum() - 20} more failures in results.csv")
-    if result.analysis:
+    if result.analysis and result.calibration is None:
         from .sensitivity import report
         lines.append(report(spec, result.analysis))
     return "\n".join(lines)

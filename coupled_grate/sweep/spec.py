@@ -3,7 +3,8 @@
     [sweep]
     scene = "lab_pellet_grate_burning"   # an embedded scene, or a scene file (relative to this file)
     design = "grid"          # grid | list | latin_hypercube | sobol | morris | sobol_indices
-    samples = 8              # latin_hypercube, sobol: cases; morris: trajectories; sobol_indices: N
+    samples = 8              # latin_hypercube, sobol: cases; morris: trajectories; sobol_indices: N;
+                             # calibration: the most evaluations of the fit (its Jacobians' apart)
     seed = 1                 # the sampled designs' seed (the same cases on every rerun)
     outputs = ["x_burnt", "T_max"]       # named extractors (sweep/extract.py)
     threads = 1              # numba threads per case
@@ -21,7 +22,9 @@ Designs: `grid` the product of every key's values (a range gives `levels` equall
 1979) and `sobol` (a scrambled Sobol' sequence, scipy.stats.qmc) `samples` points over the
 ranges; `morris` (Morris 1991, `samples` trajectories on `levels` levels, SALib) and
 `sobol_indices` (Saltelli's 2010 scheme, N (k + 2) cases for k keys, SALib) are sampled for
-their sensitivity analysis (sweep/sensitivity.py). A range on the log scale is sampled in log10.
+their sensitivity analysis (sweep/sensitivity.py); `calibration` fits the keys to [[target]]
+tables (output, value, sigma: the measurement and its standard uncertainty) by bounded least
+squares (sweep/calibrate.py). A range on the log scale is sampled in log10.
 Every problem is a SceneError naming the file and the key, before anything runs.
 """
 from __future__ import annotations
@@ -33,28 +36,32 @@ from pathlib import Path
 
 from ..scene.load import SceneError
 
-DESIGNS = ("grid", "list", "latin_hypercube", "sobol", "morris", "sobol_indices")
-SAMPLED = ("latin_hypercube", "sobol", "morris", "sobol_indices")
+DESIGNS = ("grid", "list", "latin_hypercube", "sobol", "morris", "sobol_indices", "calibration")
+SAMPLED = ("latin_hypercube", "sobol", "morris", "sobol_indices", "calibration")
 SWEEP_KEYS = {"scene": "the base scene: an embedded scene's name or a scene file",
               "design": "how the cases are laid: " + " | ".join(DESIGNS),
-              "samples": "latin_hypercube, sobol: cases; morris: trajectories; sobol_indices: base samples N",
+              "samples": "latin_hypercube, sobol: cases; morris: trajectories; sobol_indices: base samples N; "
+                         "calibration: the most evaluations of the fit",
               "seed": "the sampled designs' seed", "outputs": "the named outputs to collect (sweep/extract.py)",
               "threads": "numba threads per case", "name": "the sweep's name (default: the file's stem)",
               "description": "what the sweep asks",
               "function": "instead of a scene, an analytic check function of the varied keys: ishigami | sobol_g"}
-VARY_KEYS = ("key", "values", "range", "levels", "scale", "integer")
+VARY_KEYS = ("key", "values", "range", "levels", "scale", "integer", "start")
+TARGET_KEYS = ("output", "value", "sigma")
 
 
 @dataclasses.dataclass(frozen=True)
 class Vary:
     """One varied scene key: its `values` (grid, list), or a `range` [lo, hi] sampled on `scale`
-    ("linear" | "log"), `levels` points of it for a grid or a Morris design; `integer` rounds."""
+    ("linear" | "log"), `levels` points of it for a grid or a Morris design; `integer` rounds;
+    `start`: a calibration's first guess (default: the range's middle on its scale)."""
     key: str
     values: tuple | None = None
     range: tuple | None = None
     levels: int = 4
     scale: str = "linear"
     integer: bool = False
+    start: float | None = None
 
     def bounds(self):
         """[lo, hi] in the space the designs sample (log10 of the range on the log scale)."""
@@ -92,6 +99,7 @@ class SweepSpec:
     description: str = ""
     text: str = ""
     function: str = ""
+    targets: tuple = ()
 
     @property
     def keys(self) -> list[str]:
@@ -150,7 +158,36 @@ def _vary(path, i, table, design) -> Vary:
         raise _error(path, prefix + "range", f"got {rng!r}: a log scale needs lo > 0")
     if design == "list":
         raise _error(path, prefix + "range", "the list design takes values = [...] per key")
-    return Vary(key, range=(float(rng[0]), float(rng[1])), levels=levels, scale=scale, integer=integer)
+    start = table.get("start")
+    if start is not None and not (isinstance(start, (int, float)) and not isinstance(start, bool)
+                                  and rng[0] <= start <= rng[1]):
+        raise _error(path, prefix + "start", f"got {start!r}: give a number within the range {rng}")
+    return Vary(key, range=(float(rng[0]), float(rng[1])), levels=levels, scale=scale, integer=integer,
+                start=None if start is None else float(start))
+
+
+def _targets(path, data, outputs, design):
+    targets = data.get("target", [])
+    if design != "calibration":
+        if targets:
+            raise _error(path, "target", "[[target]] tables are for design = \"calibration\"")
+        return ()
+    if not isinstance(targets, list) or not targets:
+        raise _error(path, "target", "a calibration needs [[target]] tables (output, value, sigma)")
+    out = []
+    for i, t in enumerate(targets):
+        _check_table(path, t, TARGET_KEYS, f"target[{i}].")
+        name, value, sigma = t.get("output"), t.get("value"), t.get("sigma")
+        if name not in outputs:
+            raise _error(path, f"target[{i}].output", f"got {name!r}: give one of sweep.outputs ({', '.join(outputs)})")
+        for key, v in (("value", value), ("sigma", sigma)):
+            if not isinstance(v, (int, float)) or isinstance(v, bool):
+                raise _error(path, f"target[{i}].{key}", f"got {v!r}: give a number (the measurement and its "
+                                                         "standard uncertainty)")
+        if sigma <= 0.0:
+            raise _error(path, f"target[{i}].sigma", f"got {sigma!r}: the measurement's uncertainty must be > 0")
+        out.append((name, float(value), float(sigma)))
+    return tuple(out)
 
 
 def _literal(path, key, value) -> str:
@@ -170,15 +207,16 @@ def scene_literal(value) -> str:
     return _literal("", "", value)
 
 
-def parse_sweep(text: str, path, folder=None) -> SweepSpec:
+def parse_sweep(text: str, path, folder=None, *, check_outputs=True) -> SweepSpec:
     """A sweep file's text -> SweepSpec (the scene's keys and values are validated by
-    sweep.cases.validate, which loads every case's scene)."""
+    sweep.cases.validate, which loads every case's scene). check_outputs=False: the outputs are
+    named by a Python function the API passes to run_sweep, not by the extractors."""
     path = str(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise _error(path, "", f"not valid TOML: {e}") from None
-    _check_table(path, data, ("sweep", "set", "vary"), "")
+    _check_table(path, data, ("sweep", "set", "vary", "target"), "")
     sweep = data.get("sweep")
     if not isinstance(sweep, dict):
         raise _error(path, "sweep", "a sweep file needs a [sweep] table (scene, design, outputs)")
@@ -200,7 +238,7 @@ def parse_sweep(text: str, path, folder=None) -> SweepSpec:
     if not isinstance(outputs, list) or not outputs or not all(isinstance(o, str) for o in outputs):
         raise _error(path, "sweep.outputs", "give the outputs to collect as a list of names (e.g. [\"x_burnt\"])")
     from .extract import check_output
-    for k, name in enumerate(outputs if not function else ()):      # a function names its own
+    for k, name in enumerate(outputs if check_outputs and not function else ()):   # a function names its own
         problem = check_output(name)
         if problem:
             raise _error(path, f"sweep.outputs[{k}]", problem)
@@ -215,7 +253,7 @@ def parse_sweep(text: str, path, folder=None) -> SweepSpec:
     if design == "list" and len({len(v.values) for v in varied}) > 1:
         raise _error(path, "vary", "the list design takes the i-th value of every key: give lists of one length "
                                    f"(got {', '.join(str(len(v.values)) for v in varied)})")
-    samples = sweep.get("samples", 0)
+    samples = sweep.get("samples", 20 if design == "calibration" else 0)
     if design in SAMPLED:
         samples = _int(path, "sweep.samples", samples, 2 if design in ("morris", "sobol_indices") else 1, 1_000_000)
     sweep_set = data.get("set", {})
@@ -230,7 +268,8 @@ def parse_sweep(text: str, path, folder=None) -> SweepSpec:
     return SweepSpec(path=path, name=str(name), scene=scene, design=design, vary=varied, outputs=tuple(outputs),
                      fixed=fixed, samples=samples, seed=_int(path, "sweep.seed", sweep.get("seed", 0), 0, 2**32 - 1),
                      threads=_int(path, "sweep.threads", sweep.get("threads", 1), 1, 1024),
-                     description=str(sweep.get("description", "")), text=text, function=function)
+                     description=str(sweep.get("description", "")), text=text, function=function,
+                     targets=_targets(path, data, outputs, design))
 
 
 def embedded_sweeps() -> dict:
