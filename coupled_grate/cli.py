@@ -123,16 +123,17 @@ def _cmd_scenes(args):
 
 def _cmd_sweep(args):
     from .sweep import backend_for, load_sweep, run_sweep
-    from .sweep.cases import make_cases, validate
+    from .sweep.cases import cases_to_check, validate
     if args.workers is not None and args.workers < 1:
         from .core.diagnostics import InputError
         raise InputError(f"--workers: got {args.workers}: give 1 or more")
     spec = load_sweep(args.sweep)
     if args.check:
-        cases = make_cases(spec)
+        cases = cases_to_check(spec)
         if not spec.function:
             validate(spec, cases)
-        print(f"{spec.path}: ok: sweep '{spec.name}', {spec.design} design, {len(cases)} cases over "
+        count = f"up to {spec.samples} evaluations" if spec.design == "calibration" else f"{len(cases)} cases"
+        print(f"{spec.path}: ok: sweep '{spec.name}', {spec.design} design, {count} over "
               f"{', '.join(spec.keys)}" + (f" of scene {spec.scene}" if spec.scene else f" of {spec.function}")
               + f"; outputs {', '.join(spec.outputs)}")
         return 0

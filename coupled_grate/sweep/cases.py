@@ -89,6 +89,16 @@ def make_cases(spec: SweepSpec, base_text: str | None = None) -> list[Case]:
     return cases
 
 
+def cases_to_check(spec: SweepSpec) -> list[Case]:
+    """The cases whose scenes `validate` loads: the design's, or a calibration's (whose cases the
+    fit chooses as it goes) its ranges' lower and upper corners and its start."""
+    if spec.design != "calibration":
+        return make_cases(spec)
+    corners = [{v.key: v.value(v.bounds()[i]) for v in spec.vary} for i in (0, 1)]
+    corners.append({v.key: v.start if v.start is not None else v.value(sum(v.bounds()) / 2) for v in spec.vary})
+    return [Case(i, values, (), "") for i, values in enumerate(corners)]
+
+
 def _where(spec: SweepSpec, case: Case, key: str) -> str:
     """The sweep file's place that set a scene key which failed."""
     for i, v in enumerate(spec.vary):

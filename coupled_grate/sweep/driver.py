@@ -168,11 +168,10 @@ def _run_calibration(spec, work, folder, backend, progress, validate_scenes, out
     """A calibration design: its cases are the fit's evaluations (calibrate.py)."""
     from ..scene.load import resolve_scene
     from .calibrate import calibrate, report
-    from .cases import Case
+    from .cases import cases_to_check
     base_text = base_of(work) or resolve_scene(spec.scene).text
-    if isinstance(work, SceneCase) and validate_scenes:          # the ranges' corners' scenes load
-        corners = [Case(i, {v.key: v.value(v.bounds()[i]) for v in spec.vary}, (), "") for i in (0, 1)]
-        validate(spec, corners)
+    if isinstance(work, SceneCase) and validate_scenes:
+        validate(spec, cases_to_check(spec))
     runner = CaseRunner(spec, folder or spec.name, backend, work, progress, base_text)
     try:
         cal = calibrate(spec, runner, progress)
