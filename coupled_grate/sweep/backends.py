@@ -151,10 +151,14 @@ class Dask:
 
     def run(self, tasks, started, done, stop=lambda: False):
         import uuid
-
-        import dask
-        from distributed import Client, LocalCluster, as_completed
-        from distributed.scheduler import KilledWorker
+        try:
+            import dask
+            from distributed import Client, LocalCluster, as_completed
+            from distributed.scheduler import KilledWorker
+        except ImportError:
+            from ..core.diagnostics import InputError
+            raise InputError("--cluster and --scheduler run on Dask, which is not installed: "
+                             "pip install 'coupled_grate[sweep]'") from None
         # one case per worker thread at a time (saturation 1.0; Dask's default 1.1 queues a second):
         # a worker that dies then takes down, and is blamed for, its own case only
         with dask.config.set({"distributed.scheduler.allowed-failures": self.attempts - 1,

@@ -44,6 +44,11 @@ def _coordinate(values: tuple, x) -> float:
 def design_points(spec: SweepSpec) -> np.ndarray:
     """(cases, keys) points of a sampled design in the space of spec.problem()'s bounds."""
     problem, n, seed = spec.problem(), spec.samples, spec.seed
+    if spec.design in ("morris", "sobol_indices"):
+        from importlib.util import find_spec
+        if find_spec("SALib") is None:
+            raise SceneError(spec.path, "sweep.design", f"the {spec.design} design is sampled and analysed by SALib, "
+                                                        "which is not installed: pip install 'coupled_grate[sweep]'")
     if spec.design == "latin_hypercube":
         from scipy.stats import qmc
         unit = qmc.LatinHypercube(d=problem["num_vars"], seed=seed).random(n)
