@@ -17,6 +17,7 @@ from .evaluate import FunctionCase, SceneCase
 from .results import Journal, record, table, write_tables
 
 WRITE_EVERY = 2.0      # [s] at most this often the tables are rewritten while cases end (and at the end)
+CASE_ROWS = 40         # a sweep of at most this many cases prints every case in its summary
 
 
 class SweepStopped(Exception):
@@ -198,6 +199,10 @@ def _postfix(bar, state):
     bar.set_postfix_str(f"ok {state['done']}, failed {state['failed']}, running {state['running']}", refresh=False)
 
 
+def _cell(v) -> str:
+    return f"{v:.5g}" if isinstance(v, (float, int)) and not isinstance(v, bool) else str(v)
+
+
 def summary(spec, result: SweepRun, backend) -> str:
     """The sweep's end: its cases and where they are, each output's range over the cases that
     ran, the failures by case, and the analysis."""
@@ -218,6 +223,14 @@ def summary(spec, result: SweepRun, backend) -> str:
                 lines.append(f"  {n:{width}s}  {v.min():11.5g} {np.median(v):11.5g} {v.max():11.5g}")
             else:
                 lines.append(f"  {n:{width}s}  (no finite value)")
+    if 0 < len(t.index) <= CASE_ROWS:                  # a small sweep: every case on its row
+        names = t.keys + [n for n in t.outputs_names if n != "failed"]
+        cells = [[str(t.index[i]), t.status[i]] + [_cell(t.values[k][i]) for k in t.keys]
+                 + [_cell(t.outputs[n][i]) for n in names[len(t.keys):]] for i in range(len(t.index))]
+        head = ["case", "status"] + [n.split(".")[-1] for n in names]
+        widths = [max(len(h), *(len(c[j]) for c in cells)) for j, h in enumerate(head)]
+        lines.append("  " + "  ".join(h.rjust(w) for h, w in zip(head, widths)))
+        lines.extend("  " + "  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in cells)
     for i in np.flatnonzero(~ok)[:20]:
         lines.append(f"  case {t.index[i]} {t.status[i]}: {t.error[i]}")
     if (~ok).sum() > 20:
