@@ -108,3 +108,19 @@ def test_sobol_sequence_and_morris_stay_in_their_bounds():
     assert len(m) == 16 * 3                                                                # r (k + 1)
     levels = {round(c.values["bed.friction"], 12) for c in m}
     assert levels <= {0.2, round(0.2 + 0.4 / 3, 12), round(0.2 + 0.8 / 3, 12), 0.6}       # Morris's 4 levels
+
+
+def _embedded():
+    from coupled_grate.sweep.spec import embedded_sweeps
+    return sorted(embedded_sweeps())
+
+
+@pytest.mark.parametrize("name", _embedded())
+def test_every_embedded_sweep_loads_and_its_cases_validate(name):
+    from coupled_grate.sweep.cases import cases_to_check
+    from coupled_grate.sweep.spec import load_sweep
+    spec = load_sweep(name)
+    cases = cases_to_check(spec)
+    if not spec.function:
+        validate(spec, cases)
+    assert cases and spec.description
