@@ -88,6 +88,25 @@ class CaseRunner:
         """A signal stopped the last batch."""
         return self.signals is not None and self.signals.requested
 
+    def _complete(self, done):
+        """Outputs added to the sweep since a case ran are extracted from its run file, kept in
+        runs/ (a new journal line); a case whose run file is gone runs again."""
+        if not isinstance(self.work, SceneCase):
+            return
+        from ..output.read import read_run
+        from .extract import DRIVER, extract
+        wanted = [n for n in self.spec.outputs if n not in DRIVER]
+        for r in done:
+            missing = [n for n in wanted if n not in r["outputs"]]
+            if r["status"] != "ok" or not missing:
+                continue
+            path = self.folder / "runs" / f"case_{r['index']:05d}.h5"
+            try:
+                r["outputs"].update(extract(missing, read_run(path)))
+                self.journal.append(r)
+            except Exception:                        # gone, or unreadable: the case runs again
+                del self.records[r["key"]]
+
     def run(self, cases, retry_failed=False) -> int:
         """Run what of `cases` is not done; the number run."""
         for c in cases:
@@ -95,6 +114,7 @@ class CaseRunner:
                 self._known.add((c.index, c.key))
                 self.cases.append(c)
         records, spec = self.records, self.spec
+        self._complete([records[c.key] for c in {c.key: c for c in cases}.values() if c.key in records])
         todo = [c for c in {c.key: c for c in cases}.values()
                 if c.key not in records or (retry_failed and records[c.key]["status"] != "ok")]
         runs = self.folder / "runs"

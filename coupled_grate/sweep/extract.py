@@ -147,6 +147,13 @@ def segregation(run, arg):
     return float(np.nanmean(depth[:, 0]) - np.nanmean(depth[:, -1]))
 
 
+def fed_lost_fraction(run, arg):
+    """The share of the pellets fed that slid over the bed and off the grate without joining it
+    (the overbed's particles out, S&A Eq. 2-3), of all fed [-], at the end."""
+    fed = float(_task(run, "fed_mass")[-1])
+    return float(_task(run, "out_particles_mass")[-1]) / fed if fed > 0.0 else float("nan")
+
+
 def cycles_to_balance(run, arg):
     """The first vibration cycle (1-based) whose solid out reaches the solid fed in it (Sousa &
     Azevedo's Fig. 8: inlet minus outlet per cycle falls to zero); nan if none does."""
@@ -172,7 +179,7 @@ EXTRACTORS = {"x_dried": _front("x_dried"), "x_pyrolysed": _front("x_pyrolysed")
               "exit_T": exit_T, "exit_X": exit_X, "exit_X_dry": exit_X_dry, "T_max": T_max,
               "unburnt_fraction": unburnt_fraction, "bed_mass": bed_mass, "residence_time": residence_time,
               "vertical_mixing": vertical_mixing, "outflow_rate": outflow_rate, "holdup_time": holdup_time,
-              "mixing_parameter": mixing_parameter, "segregation": segregation, "cycles_to_balance": cycles_to_balance,
+              "mixing_parameter": mixing_parameter, "segregation": segregation, "fed_lost_fraction": fed_lost_fraction, "cycles_to_balance": cycles_to_balance,
               "cycle_imbalance": cycle_imbalance}
 NEEDS_ARGUMENT = ("exit_X", "exit_X_dry")
 DRIVER = ("wall_time", "failed")

@@ -153,3 +153,16 @@ def test_a_signal_stops_the_sweep_and_the_same_command_goes_on(tmp_path, workers
     assert r.returncode == 0, r.stderr
     keys = [json.loads(x)["key"] for x in journal.read_text().splitlines()]
     assert len(keys) == 4 and len(set(keys)) == 4
+
+
+def test_an_output_added_later_is_read_from_the_run_files_kept(tmp_path):
+    """A sweep run again with one more output runs nothing: the new output comes from each case's
+    run file in runs/ (the same number a fresh sweep gives); a case whose run file is gone runs."""
+    first = parse_sweep(SOUSA.replace('"outflow_rate", ', ""), tmp_path / "s.toml")
+    run_sweep(first, folder=tmp_path / "a", backend=backend_for(workers=1), progress=False, out=None)
+    more = parse_sweep(SOUSA, tmp_path / "s.toml")
+    (tmp_path / "a" / "runs" / "case_00002.h5").unlink()
+    r = run_sweep(more, folder=tmp_path / "a", backend=backend_for(workers=1), progress=False, out=None)
+    assert r.ran == 1                                                    # the case without its run file
+    fresh = run_sweep(more, folder=tmp_path / "b", backend=backend_for(workers=1), progress=False, out=None)
+    assert np.array_equal(r.table.outputs["outflow_rate"], fresh.table.outputs["outflow_rate"])
