@@ -10,8 +10,9 @@ deterministic), so a stopped calibration goes on where it stopped.
 Uncertainty (1 sigma) of the fitted keys from the linearised model at the fit: cov = (J^T J)^-1 in
 the scaled keys (the residuals are already in units of sigma), by SVD; a direction along which the
 targets do not constrain the keys (singular value below 1e-6 of the largest: fewer independent
-targets than keys, or a key the outputs do not feel) makes the keys in it unidentifiable, reported
-so, with that combination, instead of a number. The fit's chi^2 = sum r_i^2 against the number of
+targets than keys, or a key the outputs do not feel) makes the keys it moves by more than
+NULL_SHARE of its unit vector unidentifiable, reported so, with that combination, instead of a
+number; the other keys' uncertainties hold those combinations fixed (the pseudo-inverse). The fit's chi^2 = sum r_i^2 against the number of
 targets says whether the model can meet the measurements within their uncertainties at all.
 """
 from __future__ import annotations
@@ -24,7 +25,7 @@ from ..core.diagnostics import NumericalFailure
 from .cases import Case, _key
 
 STEP = 0.05
-
+NULL_SHARE = 0.1       # a key is unidentifiable where an unconstrained direction moves it by this share
 
 @dataclasses.dataclass
 class Calibration:
@@ -61,7 +62,7 @@ def _uncertainty(J, spec):
     cov = (vt[~weak].T / s[~weak] ** 2) @ vt[~weak]
     std_unit = np.sqrt(np.maximum(np.diag(cov), 0.0))
     null = vt[weak]
-    involved = np.any(np.abs(null) > 1e-3, axis=0) if len(null) else np.zeros(k, bool)
+    involved = np.any(np.abs(null) > NULL_SHARE, axis=0) if len(null) else np.zeros(k, bool)
     widths = np.array([np.diff(v.bounds())[0] for v in spec.vary])
     std = np.where(involved, np.inf, std_unit * widths)
     return std, null
