@@ -2,7 +2,8 @@
 
     python benchmarks/sweep_overhead.py [CASES] [T_END]
 
-CASES (default 16) short runs of sousa_continuous (T_END simulated seconds each, default 20),
+CASES (default 16) short runs of sousa_continuous (T_END simulated seconds each, default 120:
+about a second of wall time),
 a grid over the bed's friction: first each case's run_scene called in this process one after
 another (the runs themselves), then the same sweep through the driver on 1 worker process, on
 2 worker processes and on a Dask LocalCluster of 2 workers, each into a fresh folder. Prints
@@ -23,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 
-def main(n=16, t_end=20.0):
+def main(n=16, t_end=120.0):
     from coupled_grate.run import run_scene
     from coupled_grate.sweep import backend_for, parse_sweep, run_sweep
     from coupled_grate.sweep.cases import make_cases
@@ -64,4 +65,4 @@ def main(n=16, t_end=20.0):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    main(int(args[0]) if args else 16, float(args[1]) if len(args) > 1 else 20.0)
+    main(int(args[0]) if args else 16, float(args[1]) if len(args) > 1 else 120.0)
