@@ -250,6 +250,9 @@ def parse_sweep(text: str, path, folder=None, *, check_outputs=True) -> SweepSpe
     for i, k in enumerate(keys):
         if k in keys[:i]:
             raise _error(path, f"vary[{i}].key", f"{k!r} is varied twice")
+    if design == "morris" and len({v.levels for v in varied}) > 1:
+        raise _error(path, "vary", "a Morris design lays every key on one grid of levels: give them one `levels` "
+                                   f"(got {', '.join(str(v.levels) for v in varied)})")
     if design == "list" and len({len(v.values) for v in varied}) > 1:
         raise _error(path, "vary", "the list design takes the i-th value of every key: give lists of one length "
                                    f"(got {', '.join(str(len(v.values)) for v in varied)})")
