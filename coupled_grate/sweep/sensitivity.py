@@ -12,26 +12,36 @@ RESAMPLES, CONFIDENCE = 1000, 0.95
 
 
 def analyse(spec, table) -> dict:
-    """{output: {index name: array over the keys}} for a Morris or Sobol-indices design whose
-    cases all ran; outputs with a failed case or a non-finite value are left out (report says)."""
+    """{output: {index name: array over the keys, "used": trajectories or base samples analysed,
+    "of": those in the design}} for a Morris or Sobol-indices design. The design is made of
+    independent blocks (a Morris trajectory of k + 1 cases; Saltelli's k + 2 per base sample), so
+    a block holding a failed case or a non-finite output is left out and the rest analysed; an
+    output with fewer than two whole blocks is not analysed."""
     if spec.design not in ("morris", "sobol_indices"):
         return {}
-    problem = spec.problem()
+    problem, k = spec.problem(), len(spec.vary)
+    size = k + 1 if spec.design == "morris" else k + 2
     out = {}
     for name in table.outputs_names:
-        y = table.outputs[name]
-        if not np.all(np.isfinite(y)) or name == "failed":
+        if name == "failed":
             continue
+        y = table.outputs[name]
+        blocks = len(y) // size
+        whole = [b for b in range(blocks) if np.all(np.isfinite(y[b * size:(b + 1) * size]))]
+        if len(whole) < 2:
+            continue
+        rows = np.concatenate([np.arange(b * size, (b + 1) * size) for b in whole])
         if spec.design == "morris":
             from SALib.analyze import morris
-            r = morris.analyze(problem, table.points, y, num_resamples=RESAMPLES, conf_level=CONFIDENCE,
-                               num_levels=spec.vary[0].levels, seed=spec.seed)
-            out[name] = {k: np.asarray(r[k], float) for k in ("mu", "mu_star", "mu_star_conf", "sigma")}
+            r = morris.analyze(problem, table.points[rows], y[rows], num_resamples=RESAMPLES,
+                               conf_level=CONFIDENCE, num_levels=spec.vary[0].levels, seed=spec.seed)
+            out[name] = {key: np.asarray(r[key], float) for key in ("mu", "mu_star", "mu_star_conf", "sigma")}
         else:
             from SALib.analyze import sobol
-            r = sobol.analyze(problem, y, calc_second_order=False, num_resamples=RESAMPLES, conf_level=CONFIDENCE,
-                              seed=spec.seed)
-            out[name] = {k: np.asarray(r[k], float) for k in ("S1", "S1_conf", "ST", "ST_conf")}
+            r = sobol.analyze(problem, y[rows], calc_second_order=False, num_resamples=RESAMPLES,
+                              conf_level=CONFIDENCE, seed=spec.seed)
+            out[name] = {key: np.asarray(r[key], float) for key in ("S1", "S1_conf", "ST", "ST_conf")}
+        out[name].update(used=np.array(len(whole)), of=np.array(blocks))
     return out
 
 
@@ -46,13 +56,16 @@ def report(spec, analysis: dict) -> str:
     """The indices as text, per output, keys ranked."""
     lines = []
     for name, ind in analysis.items():
+        left = "" if ind["used"] == ind["of"] else f", {int(ind['of'] - ind['used'])} left out for a failed case"
         if "mu_star" in ind:
-            lines.append(f"  Morris screening of {name} ({spec.samples} trajectories; mu* +- its 95 % interval, sigma):")
+            lines.append(f"  Morris screening of {name} ({int(ind['used'])} of {int(ind['of'])} trajectories{left}; "
+                         "mu* +- its 95 % interval, sigma):")
             for key, v, c in ranking(spec, ind):
                 i = spec.keys.index(key)
                 lines.append(f"    {key:40s} mu* {v:11.4g} +- {c:9.3g}   sigma {ind['sigma'][i]:11.4g}")
         else:
-            lines.append(f"  Sobol indices of {name} (N = {spec.samples}; first order S1, total ST, +- 95 %):")
+            lines.append(f"  Sobol indices of {name} (N = {int(ind['used'])} of {int(ind['of'])}{left}; first order S1, "
+                         "total ST, +- 95 %):")
             for key, v, c in ranking(spec, ind):
                 i = spec.keys.index(key)
                 lines.append(f"    {key:40s} S1 {ind['S1'][i]:7.3f} +- {ind['S1_conf'][i]:6.3f}   "
