@@ -31,3 +31,11 @@ def observations(values):
     """Three linear observations of two parameters: p1 + p2, p1 - p2, 2 p1 + p2."""
     p1, p2 = values["p1"], values["p2"]
     return {"y1": p1 + p2, "y2": p1 - p2, "y3": 2.0 * p1 + p2}
+
+
+def g_failing_at_the_top(values):
+    """Sobol's g-function of the values that raises where x1 > 0.9 (a region a model cannot run)."""
+    from coupled_grate.sweep.sensitivity import sobol_g
+    if values["x1"] > 0.9:
+        raise RuntimeError("x1 beyond what the model runs")
+    return sobol_g(values)

@@ -41,3 +41,15 @@ def test_sobol_g_indices_within_their_stated_confidence_and_morris_ranks_alike(t
     m = run_sweep(morris, folder=tmp_path / "morris", backend=Serial(), progress=False, out=None).analysis["g"]
     assert list(np.argsort(-m["mu_star"])[:4]) == [0, 1, 2, 3]          # x1 > x2 > x3 > x4, as ST
     assert np.all(m["mu_star"][4:] < 0.05 * m["mu_star"][0])             # a = 99: screened out
+
+
+def test_a_trajectory_with_a_failed_case_is_left_out_and_the_rest_analysed(tmp_path):
+    """Morris's trajectories are independent: those touching x1 = 1 (where the function raises)
+    are left out, and the others still rank x1 > x2 > x3 > x4 and screen out x5-x8."""
+    from tests.sweep_cases import g_failing_at_the_top
+    spec = _spec("sobol_g", "morris", 40, [(0.0, 1.0)] * len(SOBOL_G_A))
+    r = run_sweep(spec, folder=tmp_path, backend=Serial(), function=g_failing_at_the_top, progress=False, out=None)
+    m = r.analysis["g"]
+    assert 2 <= m["used"] < m["of"] == 40 and not r.table.ok().all()
+    assert list(np.argsort(-m["mu_star"])[:4]) == [0, 1, 2, 3]
+    assert np.all(m["mu_star"][4:] < 0.05 * m["mu_star"][0])
