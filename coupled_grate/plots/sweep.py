@@ -46,10 +46,14 @@ def plot_responses(table, out_dir):
 
 def plot_sensitivity(table, out_dir):
     """sweep_sensitivity.png: Morris mu* against sigma with mu*'s interval, or Sobol S1 and ST
-    bars with theirs, per output."""
-    outs = list(table.analysis)
-    fig, axes = new_figure(1, len(outs), figsize=(5.0 * len(outs), 3.8), squeeze=False)
-    for ax, name in zip(axes[0], outs):
+    bars with theirs, per output (in the sweep's order; the wall time left out when others are)."""
+    outs = [n for n in table.outputs_names if n in table.analysis and n != "wall_time"] or list(table.analysis)
+    cols = min(3, len(outs))
+    rows = -(-len(outs) // cols)
+    fig, axes = new_figure(rows, cols, figsize=(5.0 * cols, 3.8 * rows), squeeze=False)
+    for ax in axes.flat[len(outs):]:
+        ax.set_visible(False)
+    for ax, name in zip(axes.flat, outs):
         ind = table.analysis[name]
         if "mu_star" in ind:
             ax.errorbar(ind["mu_star"], ind["sigma"], xerr=ind["mu_star_conf"], fmt="o")
