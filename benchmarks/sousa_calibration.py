@@ -41,8 +41,8 @@ def main(lhs, cal, figure=None):
                           for i in range(len(c.index))]))
     mu = np.asarray(t.values["bed.friction"], float)
     y, lost = t.outputs["cycle_imbalance(6)"], t.outputs["fed_lost_fraction"]
-    series = {"as embedded (mu 0.47)": per_cycle(Path(cal) / "runs" / "case_00000.h5"),
-              f"calibrated (mu {fit[0]:.3f})": per_cycle(Path(cal) / "runs" / f"case_{int(c.index[best]):05d}.h5")}
+    series = {"as embedded (mu 0.47)": per_cycle(Path(cal) / c.run[0]),
+              f"calibrated (mu {fit[0]:.3f})": per_cycle(Path(cal) / c.run[best])}
     for name, (imb, rest) in series.items():
         print(f"{name}: (in - out) / in per cycle {np.round(imb, 3)}; out from 1 s after each vibration to the "
               f"next [kg] {np.round(rest, 3)}")

@@ -1,7 +1,7 @@
 """`coupled-grate sweep SWEEP.toml`: every case of a sweep run on a backend, resumably.
 
-The folder (default: the sweep's name) holds runs/case_NNNNN.h5 (each case's run file, its log
-beside it), journal.jsonl (every outcome as it ends), results.h5 / results.csv (the table) and,
+The folder (default: the sweep's name) holds runs/case_NNNNN_KEY.h5 (each case's run file, its
+log beside it), journal.jsonl (every outcome as it ends), results.h5 / results.csv (the table) and,
 for a Morris or Sobol design, the sensitivity indices in results.h5's /analysis. A rerun skips
 the cases the journal has (failed or crashed ones too, unless `retry_failed`).
 """
@@ -14,7 +14,7 @@ from pathlib import Path
 
 from .cases import make_cases, validate
 from .evaluate import FunctionCase, SceneCase
-from .results import Journal, record, table, write_tables
+from .results import Journal, record, run_file, table, write_tables
 
 WRITE_EVERY = 2.0      # [s] at most this often the tables are rewritten while cases end (and at the end)
 CASE_ROWS = 40         # a sweep of at most this many cases prints every case in its summary
@@ -100,7 +100,7 @@ class CaseRunner:
             missing = [n for n in wanted if n not in r["outputs"]]
             if r["status"] != "ok" or not missing:
                 continue
-            path = self.folder / "runs" / f"case_{r['index']:05d}.h5"
+            path = self.folder / r.get("run", "")
             try:
                 r["outputs"].update(extract(missing, read_run(path)))
                 self.journal.append(r)
@@ -117,8 +117,8 @@ class CaseRunner:
         self._complete([records[c.key] for c in {c.key: c for c in cases}.values() if c.key in records])
         todo = [c for c in {c.key: c for c in cases}.values()
                 if c.key not in records or (retry_failed and records[c.key]["status"] != "ok")]
-        runs = self.folder / "runs"
-        tasks = [(c, (self.work, c.key, c.changes(spec), c.values, str(runs / f"case_{c.index:05d}.h5")))
+        scene = isinstance(self.work, SceneCase)
+        tasks = [(c, (self.work, c.key, c.changes(spec), c.values, str(self.folder / run_file(c))))
                  for c in todo]
         state = {"running": 0, "done": 0, "failed": 0, "written": time.perf_counter()}
         bar = _bar(len(todo), 0, spec.name, self.progress)
@@ -128,7 +128,7 @@ class CaseRunner:
             _postfix(bar, state)
 
         def done(case, outcome):
-            records[case.key] = r = record(case, outcome)
+            records[case.key] = r = record(case, outcome, run_file(case) if scene else "")
             self.journal.append(r)
             state["running"] -= 1
             state["done" if outcome.status == "ok" else "failed"] += 1

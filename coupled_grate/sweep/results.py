@@ -58,11 +58,17 @@ class Journal:
             return f.read(1) == b"\n"
 
 
-def record(case, outcome) -> dict:
-    """The journal's line for a case's outcome."""
+def run_file(case) -> str:
+    """Where a case's run file goes, relative to the sweep's folder: named by its place in the
+    design and its key, so that an extended or reordered design never writes over another's."""
+    return f"runs/case_{case.index:05d}_{case.key[:8]}.h5"
+
+
+def record(case, outcome, run="") -> dict:
+    """The journal's line for a case's outcome (run: its run file, relative to the folder)."""
     return {"key": case.key, "index": case.index, "values": case.values, "point": list(case.point),
             "status": outcome.status, "outputs": outcome.outputs, "error": outcome.error,
-            "wall_time": outcome.wall_time, "worker": outcome.worker,
+            "wall_time": outcome.wall_time, "worker": outcome.worker, "run": run,
             "finished": time.strftime("%Y-%m-%dT%H:%M:%S")}
 
 
@@ -70,7 +76,8 @@ def record(case, outcome) -> dict:
 class Table:
     """The results in design order: one row per case that has run. values[key] (list of scene
     values), points (cases, keys) the design's coordinates, outputs[name] (nan where the case
-    failed), status, error, wall_time, worker; analysis {output: {index: array}}."""
+    failed), status, error, wall_time, worker, run (each case's run file, relative to the
+    folder; "" for a function's case); analysis {output: {index: array}}."""
     keys: list
     outputs_names: list
     index: np.ndarray
@@ -82,6 +89,7 @@ class Table:
     error: list
     wall_time: np.ndarray
     worker: list
+    run: list
     attrs: dict
     analysis: dict = dataclasses.field(default_factory=dict)
 
@@ -108,6 +116,7 @@ def table(spec, cases, records) -> Table:
                  outputs={n: np.array([output(r, n) for _, r in rows], float) for n in outs},
                  status=[r["status"] for _, r in rows], error=[r["error"] for _, r in rows],
                  wall_time=np.array([r["wall_time"] for _, r in rows], float), worker=[r["worker"] for _, r in rows],
+                 run=[r.get("run", "") for _, r in rows],
                  attrs={"kind": "sweep", "name": spec.name, "design": spec.design, "scene": spec.scene,
                         "sweep": spec.text, "sweep_path": spec.path, "cases": len(cases)})
 
@@ -126,7 +135,8 @@ def write_tables(folder, t: Table) -> tuple[Path, Path]:
         f.attrs.update({k: v for k, v in t.attrs.items()})
         f.attrs["keys"], f.attrs["outputs"] = json.dumps(t.keys), json.dumps(t.outputs_names)
         f["index"], f["points"], f["wall_time"] = t.index, t.points, t.wall_time
-        for name, data in (("key", t.case_keys), ("status", t.status), ("error", t.error), ("worker", t.worker)):
+        for name, data in (("key", t.case_keys), ("status", t.status), ("error", t.error), ("worker", t.worker),
+                           ("run", t.run)):
             f.create_dataset(name, data=np.array(data, dtype=object), dtype=text)
         g = f.create_group("inputs")
         for k in t.keys:
@@ -148,11 +158,11 @@ def write_tables(folder, t: Table) -> tuple[Path, Path]:
     path, tmp = folder / TABLE_CSV, folder / (TABLE_CSV + ".tmp")
     with open(tmp, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
-        w.writerow(["case", "status"] + t.keys + t.outputs_names + ["wall_time", "error"])
+        w.writerow(["case", "status"] + t.keys + t.outputs_names + ["wall_time", "run", "error"])
         for i in range(len(t.index)):
             outs = ["" if math.isnan(t.outputs[n][i]) else repr(float(t.outputs[n][i])) for n in t.outputs_names]
             w.writerow([int(t.index[i]), t.status[i]] + [t.values[k][i] for k in t.keys] + outs
-                       + [f"{t.wall_time[i]:.3f}", t.error[i]])
+                       + [f"{t.wall_time[i]:.3f}", t.run[i], t.error[i]])
     os.replace(tmp, path)
     return h5, path
 
@@ -172,4 +182,4 @@ def read_table(path) -> Table:
         analysis = {n: {k: v[()] for k, v in g.items()} for n, g in f["analysis"].items()}
         return Table(keys, outs, f["index"][()], s("key"), values, f["points"][()],
                      {n: f["outputs"][n][()] for n in outs}, s("status"), s("error"), f["wall_time"][()],
-                     s("worker"), dict(f.attrs), analysis)
+                     s("worker"), s("run"), dict(f.attrs), analysis)

@@ -161,7 +161,7 @@ def test_an_output_added_later_is_read_from_the_run_files_kept(tmp_path):
     first = parse_sweep(SOUSA.replace('"outflow_rate", ', ""), tmp_path / "s.toml")
     run_sweep(first, folder=tmp_path / "a", backend=backend_for(workers=1), progress=False, out=None)
     more = parse_sweep(SOUSA, tmp_path / "s.toml")
-    (tmp_path / "a" / "runs" / "case_00002.h5").unlink()
+    (tmp_path / "a" / read_table(tmp_path / "a" / "results.h5").run[2]).unlink()
     r = run_sweep(more, folder=tmp_path / "a", backend=backend_for(workers=1), progress=False, out=None)
     assert r.ran == 1                                                    # the case without its run file
     fresh = run_sweep(more, folder=tmp_path / "b", backend=backend_for(workers=1), progress=False, out=None)
