@@ -132,7 +132,8 @@ def _cmd_sweep(args):
         cases = cases_to_check(spec)
         if not spec.function:
             validate(spec, cases)
-        count = f"up to {spec.samples} evaluations" if spec.design == "calibration" else f"{len(cases)} cases"
+        count = (f"up to {spec.samples} evaluations of the fit (and {len(spec.keys)} cases per Jacobian)"
+                 if spec.design == "calibration" else f"{len(cases)} cases")
         print(f"{spec.path}: ok: sweep '{spec.name}', {spec.design} design, {count} over "
               f"{', '.join(spec.keys)}" + (f" of scene {spec.scene}" if spec.scene else f" of {spec.function}")
               + f"; outputs {', '.join(spec.outputs)}")
