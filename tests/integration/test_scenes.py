@@ -14,9 +14,13 @@ def test_embedded_scene_is_valid(name):
 
 
 def test_scenes_command_lists_them():
+    """Every embedded scene, then every embedded sweep marked so."""
+    from coupled_grate.sweep.spec import embedded_sweeps
     r = subprocess.run([sys.executable, "-m", "coupled_grate.cli", "scenes"], capture_output=True, text=True)
     assert r.returncode == 0
-    assert {line.split()[0] for line in r.stdout.splitlines()} == set(embedded_scenes())
+    lines = r.stdout.splitlines()
+    assert {line.split()[0] for line in lines if "(sweep)" not in line} == set(embedded_scenes())
+    assert {line.split()[0] for line in lines if line.split()[1] == "(sweep)"} == set(embedded_sweeps())
 
 
 def test_bed_only_run_imports_neither_cantera_nor_fipy(tmp_path):
