@@ -68,7 +68,7 @@ def _uncertainty(J, spec):
     return std, null
 
 
-def calibrate(spec, runner, progress=True) -> Calibration:
+def calibrate(spec, runner) -> Calibration:
     """Fit spec's keys to spec.targets, running every evaluation through `runner` (driver.CaseRunner)."""
     from scipy.optimize import least_squares
     lo = np.array([v.bounds()[0] for v in spec.vary])

@@ -195,7 +195,7 @@ def _run_calibration(spec, work, folder, backend, progress, validate_scenes, out
         validate(spec, cases_to_check(spec))
     runner = CaseRunner(spec, folder or spec.name, backend, work, progress, base_text)
     try:
-        cal = calibrate(spec, runner, progress)
+        cal = calibrate(spec, runner)
     except KeyboardInterrupt:
         if runner.stopped:
             raise _stopped(runner, spec, len(runner.records), len(runner.cases)) from None
