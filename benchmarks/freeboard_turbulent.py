@@ -6,7 +6,12 @@ it follows the gas's density), and a figure of T and CO with the velocity on the
 (the potential flow and the first turbulence model).
 
     python benchmarks/freeboard_turbulent.py [--meshes 10x20 20x40] [--models k_epsilon k_omega_sst]
-                                             [--figure PATH]
+                                             [--nested] [--figure PATH]
+
+The flow and the gas are iterated together (the default: gas.flow_iterations_per_update SIMPLE
+iterations every gas.march_steps_per_update march steps); --nested runs each turbulent case a
+second time by the nested scheme (the march to its steady state and SIMPLE to flow_tolerance at
+every update, flow_iterations_per_update = 0), the old path, for the ratio in the same sitting.
 """
 import argparse
 import dataclasses
@@ -21,14 +26,17 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 
-def run(section, model):
-    """The steady freeboard on the potential flow (model 'potential') or on SIMPLE with `model`."""
+def run(section, model, nested=False):
+    """The steady freeboard on the potential flow (model 'potential') or on SIMPLE with `model`,
+    the flow and the gas iterated together or (nested) each solved at every update."""
     from coupled_grate.freeboard.model import FreeboardModel
     s = section
     gas = s.gas
     if model != "potential":
         gas = dataclasses.replace(gas, flow="navier_stokes", turbulence=model, turbulent_viscosity=0.0,
                                   flow_tolerance=1e-4)
+        if nested:
+            gas = dataclasses.replace(gas, flow_iterations_per_update=0)
     t0 = time.perf_counter()
     m = FreeboardModel(furnace=s.furnace, segments=s.segments, walls=s.walls, outlet=s.outlet, nozzles=s.nozzles,
                        gas=gas, radiation=s.radiation, march=s.march)
@@ -62,6 +70,7 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("--meshes", nargs="+", default=["10x20", "20x40"])
     p.add_argument("--models", nargs="+", default=["k_epsilon"], choices=("k_epsilon", "k_omega_sst"))
+    p.add_argument("--nested", action="store_true", help="each turbulent case by the nested scheme too (the old path)")
     p.add_argument("--figure", default=str(ROOT / "docs" / "figures" / "freeboard_turbulent_vs_potential.png"))
     a = p.parse_args()
     from tests.unit.freeboard.scenes import lab_scene
@@ -72,17 +81,20 @@ def main():
         nx, ny = map(int, mesh.split("x"))
         s = lab_scene(nx, ny, dt=0.1)
         pair = []
-        for name in ["potential"] + a.models:
+        cases = [("potential", False)] + [(n, False) for n in a.models] + [(n, True) for n in a.models if a.nested]
+        for name, nested in cases:
+            label = f"{name} (nested)" if nested else name
             t0 = time.perf_counter()
             try:
-                m, t_flow, t_march, its, steps = run(s, name)
+                m, t_flow, t_march, its, steps = run(s, name, nested)
             except RuntimeError as e:                  # a flow that does not converge: said, and the next mesh
-                print(f"{mesh:>7s} {name:>11s} stopped after {time.perf_counter() - t0:.0f} s: {e}", flush=True)
+                print(f"{mesh:>7s} {label:>11s} stopped after {time.perf_counter() - t0:.0f} s: {e}", flush=True)
                 continue
             ex = m.exit_state()
-            print(f"{mesh:>7s} {name:>11s} {ex['T']:10.1f} {ex['Y']['CO']:9.2e} {ex['Y']['CmHn']:9.2e} "
+            print(f"{mesh:>7s} {label:>11s} {ex['T']:10.1f} {ex['Y']['CO']:9.2e} {ex['Y']['CmHn']:9.2e} "
                   f"{ex['Y']['O2']:7.4f} {t_flow:9.1f} {its:6d} {t_march:9.1f} {steps:7d}", flush=True)
-            pair.append((name, m))
+            if not nested:
+                pair.append((name, m))
         if len(pair) >= 2:
             last = pair[:2]
     if last is not None:

@@ -187,13 +187,12 @@ def run_freeboard(loaded, out, inputs=None, signals=None, *, progress=True, comm
             flow_bar.set_postfix_str(f"velocity change {change:.3g} (steady below {scene.freeboard.gas.flow_tolerance:g})")
     try:
         model = build_freeboard(scene, inputs, flow_progress if flow_bar is not None else None)
-    except SceneValueError as e:
-        raise SceneError(loaded.path, e.key, e.message) from None
-    except RuntimeError as e:
-        raise NumericalFailure(str(e)) from None
-    finally:
+    except (SceneValueError, RuntimeError) as e:
         if flow_bar is not None:
             flow_bar.close()
+        if isinstance(e, SceneValueError):
+            raise SceneError(loaded.path, e.key, e.message) from None
+        raise NumericalFailure(str(e)) from None
     if state is not None:
         try:
             model.restore(state)
@@ -228,6 +227,8 @@ def run_freeboard(loaded, out, inputs=None, signals=None, *, progress=True, comm
                                f"with more steps: coupled-grate run SCENE --restart {checkpointer.path})") from None
     finally:
         bar.close()
+        if flow_bar is not None:                # SIMPLE iterates between the marches: its bar stays
+            flow_bar.close()
         writer.close()
     checkpointer.save(model)
     if stop is not None and stop() and not model.residual < march.tolerance:

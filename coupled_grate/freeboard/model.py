@@ -64,6 +64,8 @@ class FreeboardModel:
         self.flow_model = gas.flow
         self.flow_tolerance, self.flow_relaxation = gas.flow_tolerance, gas.flow_relaxation
         self.flow_max_iterations, self.flow_progress = gas.flow_max_iterations, flow_progress
+        self.flow_batch, self.march_batch = gas.flow_iterations_per_update, gas.march_steps_per_update
+        self.simple_change = np.inf          # SIMPLE's last relative velocity change
         self.walls, self.bed_emissivity = walls, walls.bed_emissivity
         self.march = march
         self.radiation_settings = radiation
@@ -157,14 +159,14 @@ class FreeboardModel:
         from .flow import imported_flow
         return imported_flow(self.grid.mesh, m, outlet, self.samples, rho_face)
 
-    def _follow_density(self):
+    def _follow_density(self, batch=0):
         """The flow from the gas's density, under-relaxed: imported velocities take face fluxes
         rho_f u . n with rho_f moved by flow_relaxation of the way to the gas's face density as it
         is now (the plain substitution swings between two states on the lab scene, flux changes
         0.32 <-> 0.37), projected again (flow.py: mass exact at every projection, and a projection
         of a blend is the blend of the projections); SIMPLE takes the cells' density and
-        viscosity moved likewise and iterates on from its field. Returns the largest change of a
-        face flux relative to the largest flux."""
+        viscosity moved likewise and iterates on from its field (to flow_tolerance, or `batch`
+        iterations). Returns the largest change of a face flux relative to the largest flux."""
         from .arrays import face_mean
         m, Y, T, outlet = self._inflow_state
         before = self.flow.face_flux()
@@ -179,7 +181,7 @@ class FreeboardModel:
             rho = self.gas.density()
             mu = self.transport.mixture(self.gas.T, self.P, X)[0] + rho * self.gas_settings.turbulent_viscosity
             ns.set_density(ns.rho + w * (rho - ns.rho), ns.mu + w * (mu - ns.mu))
-            self.flow = self._solve_navier_stokes()
+            self.flow = self._solve_navier_stokes(batch)
         self.gas.set_inflow(self.flow, m, Y, T, outlet, self.backflow)
         after = self.flow.face_flux()
         return float(np.abs(after - before).max() / np.abs(after).max())
@@ -223,18 +225,24 @@ class FreeboardModel:
         self.navier_stokes = NavierStokesFlow(g.mesh, nu, given, blowing, outlet, turbulence=turbulence,
                                               density=density, viscosity=density * nu, boundary_density=rho_own,
                                               gravity=(0.0, -GRAVITY) if self.gas_settings.buoyancy else None)
-        return self._solve_navier_stokes()
+        return self._solve_navier_stokes(self.flow_batch)
 
-    def _solve_navier_stokes(self):
-        """SIMPLE from the field as it is, to flow_tolerance; the projected flow of its mass flux."""
+    def _solve_navier_stokes(self, batch=0):
+        """SIMPLE from the field as it is, to flow_tolerance, or (batch > 0) at most `batch`
+        iterations of it; the projected flow of its mass flux."""
         from .flow import ProjectedFlow
         import time
         m, _, _, outlet = self._inflow_state
         ns = self.navier_stokes
         start = time.perf_counter()
         try:
-            iterations, _ = ns.solve(tolerance=self.flow_tolerance, max_iterations=self.flow_max_iterations,
-                                     progress=self.flow_progress)
+            if batch > 0:
+                iterations, self.simple_change = ns.solve(tolerance=self.flow_tolerance, max_iterations=batch,
+                                                          progress=self.flow_progress, strict=False)
+            else:
+                iterations, self.simple_change = ns.solve(tolerance=self.flow_tolerance,
+                                                          max_iterations=self.flow_max_iterations,
+                                                          progress=self.flow_progress)
         except RuntimeError as e:
             raise RuntimeError(f"freeboard flow: {e}") from None
         finally:
@@ -392,6 +400,9 @@ class FreeboardModel:
             if progress is not None:
                 progress(k, residual)
         first = self.step
+        if self.flow_model == "navier_stokes" and self.flow_batch > 0:
+            self._solve_together(report, stop_requested)
+            return self.step - first, self.residual
         while True:
             left = self.march.max_steps - (self.step - self.solve_from)
             if left <= 0:
@@ -403,6 +414,38 @@ class FreeboardModel:
             if not self.follows_density or stopped or self.flow_change < self.flow_tolerance:
                 return self.step - first, self.residual
             self.flow_change = self._follow_density()
+
+    def _solve_together(self, report, stop_requested):
+        """The SIMPLE flow, its density and the gas converged together: cycles of march_steps_per_update
+        march steps, then the density moved flow_relaxation of the way to the gas's and
+        flow_iterations_per_update SIMPLE iterations on it, until at a cycle's end the march's
+        residual is below its tolerance and the flow's change (the larger of SIMPLE's last
+        relative velocity change and the fluxes' change over the update) below flow_tolerance.
+        Neither sub-problem is solved to its tolerance before the other moves (each such solve
+        is undone by the next update; the nested scheme does that, flow_iterations_per_update =
+        0). The cycle's place follows from the step count, so a run stopped anywhere continues
+        bit for bit. RuntimeError when march.max_steps or flow_max_iterations run out."""
+        dt, tolerance = self.dt, self.march.tolerance
+        while True:
+            done = self.step - self.solve_from
+            if done > 0 and done % self.march_batch == 0:
+                if self.residual < tolerance and self.flow_change < self.flow_tolerance:
+                    return
+                if self.flow_iterations >= self.flow_max_iterations:
+                    raise RuntimeError(f"freeboard flow: not steady together with the gas after {self.flow_iterations} "
+                                       f"SIMPLE iterations (flow_max_iterations): the flow still changes by "
+                                       f"{self.flow_change:.3g} (flow_tolerance {self.flow_tolerance:g}), the march's "
+                                       f"residual {self.residual:.3g} (tolerance {tolerance:g})")
+                flux_change = self._follow_density(self.flow_batch)
+                self.flow_change = max(flux_change, self.simple_change)
+            if done >= self.march.max_steps:
+                raise RuntimeError(f"freeboard gas: not steady together with the flow after {done} steps "
+                                   f"(march.max_steps; residual {self.residual:.3g}, tolerance {tolerance:g}, the "
+                                   f"flow's change {self.flow_change:.3g}, flow_tolerance {self.flow_tolerance:g})")
+            scale = self.gas.residence_time() / dt          # of the step's start, as gas.steady
+            report(self.step - self.solve_from + 1, self.gas.step(dt) * scale)
+            if stop_requested is not None and stop_requested():
+                return
 
     def advance(self, t_target):
         """March in time to t_target [s] (steps of dt, the last one shortened to land on it);

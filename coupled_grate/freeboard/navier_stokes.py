@@ -211,13 +211,15 @@ class NavierStokesFlow:
         if self.rho is not None:
             self.flux.setValue(rho_f * face)
 
-    def solve(self, tolerance=1e-6, max_iterations=5000, progress=None, window=1000):
+    def solve(self, tolerance=1e-6, max_iterations=5000, progress=None, window=1000, strict=True):
         """Iterate until the velocity change per iteration is below tolerance x the largest speed
         (of the boundaries; of the cells where no boundary moves: a buoyant flow in a closed box);
         (iterations, last relative change). progress(iteration, change) after each. RuntimeError,
         naming the change reached, if max_iterations do not reach it or if it stalls: no fall of
         the change by half over `window` iterations (a steady solution the iteration does not
-        approach: an unsteady flow at this Reynolds number and mesh, for example)."""
+        approach: an unsteady flow at this Reynolds number and mesh, for example). strict False:
+        max_iterations is a batch (the freeboard's flow updates between marches), returned from
+        with the change it reached; a diverging field is still an error."""
         change = np.inf
         history = []
         given = np.abs(self.wall_velocity).max()
@@ -246,5 +248,7 @@ class NavierStokesFlow:
                                    f"{window} (tolerance {tolerance:g}); the steady flow it seeks may not exist on this "
                                    "mesh at this viscosity (an unsteady jet), or may need more turbulent viscosity; "
                                    "a looser flow_tolerance takes the field as it is")
+        if not strict:
+            return max_iterations, change
         raise RuntimeError(f"navier_stokes: not converged after {max_iterations} SIMPLE iterations (relative "
                            f"velocity change {change:.3g}, tolerance {tolerance:g})")

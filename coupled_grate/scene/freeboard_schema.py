@@ -203,6 +203,16 @@ class GasModelSection:
                                    doc="imported velocities and navier_stokes: the share of the way the flow's density moves "
                                        "to the gas's own at each re-projection or re-solve (1: plain substitution, which can "
                                        "swing between two states)")
+    flow_iterations_per_update: int = param(
+        20, lo=0, hi=10_000_000,
+        doc="navier_stokes, steady runs: the flow, its density and the gas converge together, each cycle "
+            "march_steps_per_update steps of the march, then the density moved by flow_relaxation and this many "
+            "SIMPLE iterations (fewer when the change falls below flow_tolerance), until the march's residual, "
+            "SIMPLE's change and the fluxes' change are all below their tolerances; 0: the nested scheme, the march "
+            "to its steady state and SIMPLE to flow_tolerance at every update (several times dearer: validation.md)")
+    march_steps_per_update: int = param(10, lo=1, hi=10_000_000,
+                                        doc="navier_stokes, steady runs: march steps between two updates of the flow "
+                                            "(flow_iterations_per_update > 0)")
     buoyancy: bool = param(False, doc="navier_stokes: the buoyancy (rho - rho_mean) g of the gas's density, g = 9.81 m/s2 "
                                       "down the furnace's height (balanced face by face: a stratified gas at rest stays "
                                       "at rest); off by default: with it the lab freeboard's flow and gas did not settle "

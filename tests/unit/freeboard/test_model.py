@@ -295,3 +295,51 @@ def test_the_simple_flow_takes_the_gas_density_and_restarts_bit_for_bit():
     assert np.abs(carried / m_in[faces] - 1.0).max() < 1e-12
     assert np.abs(ns.rho / whole.gas.density() - 1.0).max() < 0.03
     assert_restarts_bit_for_bit(s, whole, lambda part: np.isfinite(part.flow_change))
+
+
+def _simple_lab(nx, ny, **gas):
+    """The lab scene on an nx x ny mesh with the SIMPLE flow (laminar nu + the scene's nu_t)."""
+    import dataclasses
+    s = lab_scene(nx, ny, dt=0.1)
+    return dataclasses.replace(s, gas=dataclasses.replace(s.gas, flow="navier_stokes", flow_tolerance=1e-3, **gas))
+
+
+@pytest.mark.slow                   # the nested scheme's steady run, about 40 s
+def test_the_flow_and_the_gas_solved_together_reach_the_nested_schemes_steady_state():
+    """The two schemes solve the same discrete equations (the flow on the gas's density, the gas
+    on the flow) and differ only in the path: the flow, its density and the gas iterated together
+    (10 SIMPLE iterations every 10 march steps) end where the nested scheme (each solved to its
+    tolerance at every update) ends, within what the tolerances (1e-3 in the flow, 1e-4 in the
+    march's residual) leave: on 6 x 12 the exit T differs by 0.06 K and every exit mass fraction by
+    at most 9.3e-4 of itself (CO; O2 1e-4), held: 0.5 K and 0.5 %; the nested scheme took 575 march
+    steps and 112 SIMPLE iterations, this one 120 and 100."""
+    together = _steady(_simple_lab(6, 12, flow_iterations_per_update=10, march_steps_per_update=10))
+    nested = _steady(_simple_lab(6, 12, flow_iterations_per_update=0))
+    a, b = together.exit_state(), nested.exit_state()
+    assert abs(a["T"] - b["T"]) < 0.5
+    for name, y in b["Y"].items():
+        assert abs(a["Y"][name] - y) <= 5e-3 * y, name
+    assert together.flow_change < 1e-3 and together.residual < together.march.tolerance
+
+
+def test_the_flow_and_the_gas_solved_together_restart_bit_for_bit_inside_a_cycle_and_at_its_end():
+    """A run whose flow and gas are iterated together (5 SIMPLE iterations every 4 march steps),
+    stopped in the middle of a cycle's march (step 6) or at its end before the flow's update (step
+    8), restored into a fresh model and continued, ends like the uninterrupted run: the cycle's
+    place follows from the step count and the flow's fields are in the state."""
+    s = _simple_lab(6, 12, flow_iterations_per_update=5, march_steps_per_update=4)
+    whole = _steady(s)
+    assert whole.step > 8
+    for stop in (6, 8):
+        assert_restarts_bit_for_bit(s, whole, lambda part, stop=stop: part.step >= stop)
+
+
+def test_a_flow_not_steady_with_the_gas_within_flow_max_iterations_stops_clearly():
+    """With 12 SIMPLE iterations allowed in all (5 at the start and at each update), the run stops
+    at the third cycle's end (15 spent, step 12) with a message naming the SIMPLE iterations spent, the flow's change and the march's residual,
+    not with a field taken as converged."""
+    m = model_of(_simple_lab(6, 12, flow_iterations_per_update=5, march_steps_per_update=4, flow_max_iterations=12))
+    with pytest.raises(RuntimeError, match=r"not steady together with the gas after 15 SIMPLE iterations "
+                                           r"\(flow_max_iterations\): the flow still changes by"):
+        m.solve_steady()
+    assert m.step == 12
