@@ -74,7 +74,6 @@ class FreeboardModel:
         self._openings = np.concatenate([self.outlet_faces] + [f for f, _, _, _ in self.nozzles])
         self.time, self.step = 0.0, 0
         self.residual = np.inf
-        self.flow_change = np.inf            # the last re-projection's change (imported velocities, SIMPLE)
         self.flow_seconds, self.flow_iterations = 0.0, 0     # wall time and iterations in SIMPLE so far
         self.bed = bed_gas if bed_gas is not None else inputs.bed
         if self.bed is None:
@@ -131,6 +130,7 @@ class FreeboardModel:
                              f"0..{self.grid.length:g} m")
         self.bed = bed
         self.solve_from = self.step          # march.max_steps count from the last change of the bed's gas
+        self.flow_change = np.inf            # the last update's change of a flow that follows the density
         m, Y, T = self._inflow()
         outlet = self.grid.face_mask(self.outlet_faces)
         self._inflow_state = (m, Y, T, outlet)
@@ -194,7 +194,10 @@ class FreeboardModel:
         density rho_in (there is no gas yet) and take the gas's density after each steady march
         (`_follow_density`); nu = the bed gas's laminar mu / rho_in + nu_t. The fluxes are then
         projected (ProjectedFlow) so that they balance to round-off. With gas.buoyancy the
-        buoyancy (rho - rho_mean) g, g down the furnace's height."""
+        buoyancy (rho - rho_mean) g, g down the furnace's height. A new bed gas blowing through
+        the same faces (the coupled loop's next interval) starts warm: the flow, its density and
+        the turbulence as they are, the inflows' velocities, densities and turbulence new (nu
+        stays the first bed gas's)."""
         from .navier_stokes import NavierStokesFlow
         g = self.grid
         _, Y, T, _ = self._inflow_state
@@ -206,6 +209,16 @@ class FreeboardModel:
         for (faces, flux, _, _), n in zip(self.nozzles, self.nozzle_sections):
             along = np.array([0.0, 1.0]) if n.side in ("left", "right") else np.array([1.0, 0.0])
             given[:, faces] += (flux / rho_own[faces]) * np.tan(np.radians(n.angle_deg)) * along[:, None]
+        from .turbulence import C_MU
+        speed = np.hypot(*given)
+        k_in = np.where(blowing, 1.5 * (self.gas_settings.inflow_turbulence_intensity * speed) ** 2, 1.0)
+        eps_in = C_MU ** 0.75 * k_in ** 1.5 / self.gas_settings.inflow_length_scale
+        ns = getattr(self, "navier_stokes", None)
+        if ns is not None and np.array_equal(ns.moving, blowing):
+            ns.set_walls(given, rho_own)
+            if ns.turbulence is not None:
+                ns.turbulence.set_inflow(k_in, eps_in if ns.turbulence.second == "eps" else eps_in / (C_MU * k_in))
+            return self._solve_navier_stokes(self.flow_batch)
         X = self.bed.Y / self.mech.W
         X /= X.sum(axis=1, keepdims=True)
         mu, _, _ = self.transport.mixture(self.bed.T_gas, self.P, X)
@@ -213,10 +226,7 @@ class FreeboardModel:
         nu = mu_in / density + self.gas_settings.turbulent_viscosity
         turbulence = None
         if self.turbulence_model != "none":
-            from .turbulence import C_MU, KEpsilon, KOmegaSST
-            speed = np.hypot(*given)
-            k_in = np.where(blowing, 1.5 * (self.gas_settings.inflow_turbulence_intensity * speed) ** 2, 1.0)
-            eps_in = C_MU ** 0.75 * k_in ** 1.5 / self.gas_settings.inflow_length_scale
+            from .turbulence import KEpsilon, KOmegaSST
             walls = array(g.mesh.exteriorFaces).astype(bool) & ~blowing & ~array(outlet).astype(bool)
             if self.turbulence_model == "k_epsilon":
                 turbulence = KEpsilon(g.mesh, nu, blowing, k_in, eps_in, walls)

@@ -54,13 +54,16 @@ class NavierStokesFlow:
         outlet = np.zeros(mesh.numberOfFaces, bool) if outlet is None else array(outlet).astype(bool)
         self.exterior, self.outlet = exterior, outlet
         self.closed = exterior & ~outlet
+        self.moving = moving
         self.wall_velocity = np.where(moving, np.asarray(wall_velocity, float), 0.0)
         self.u = CellVariable(mesh=mesh, value=0.0)
         self.v = CellVariable(mesh=mesh, value=0.0)
         self.p = CellVariable(mesh=mesh, value=0.0)
         self.p_corr = CellVariable(mesh=mesh, value=0.0)
-        self.u.constrain(self.wall_velocity[0], where=self.closed)
-        self.v.constrain(self.wall_velocity[1], where=self.closed)
+        self._wall_u = FaceVariable(mesh=mesh, value=self.wall_velocity[0])    # variables: set_walls changes them
+        self._wall_v = FaceVariable(mesh=mesh, value=self.wall_velocity[1])
+        self.u.constrain(self._wall_u, where=self.closed)
+        self.v.constrain(self._wall_v, where=self.closed)
         one = np.zeros(mesh.numberOfFaces, bool)       # p' = 0 on one wall face: the pressure's level
         one[np.flatnonzero(self.closed)[0]] = True
         self.p_corr.constrain(0.0, where=one)
@@ -83,6 +86,17 @@ class NavierStokesFlow:
             self.set_density(density, viscosity)
         self._momentum_equations()
         self.eq_p = DiffusionTerm(coeff=coeff) - self.flux.divergence
+
+    def set_walls(self, wall_velocity, boundary_density=None):
+        """New velocities [m/s] on the same moving faces (inflows whose rate changed) and, with a
+        density, the inflows' own densities [kg/m3]; the next iterations start from the field as
+        it is (a warm start: a coupled loop's new bed gas)."""
+        self.wall_velocity = np.where(self.moving, np.asarray(wall_velocity, float), 0.0)
+        self._wall_u.setValue(self.wall_velocity[0])
+        self._wall_v.setValue(self.wall_velocity[1])
+        if self.rho is not None:
+            self.boundary_density = boundary_density
+            self.set_density(self.rho, self.mu)
 
     def set_density(self, density, viscosity=None):
         """A new density (cells) [kg/m3] and dynamic viscosity (cells) [Pa s] (default nu times the

@@ -100,8 +100,10 @@ class _WallFunctionModel:
             raise ValueError(f"{self.name}: the inflow's k and {self.second} must be > 0")
         self.k = CellVariable(mesh=mesh, value=float(k_in[inlet].mean()))
         setattr(self, self.second, CellVariable(mesh=mesh, value=float(second_in[inlet].mean())))
-        self.k.constrain(k_in, where=inlet)
-        getattr(self, self.second).constrain(second_in, where=inlet)
+        self.inlet = inlet
+        self._k_in, self._second_in = FaceVariable(mesh=mesh, value=k_in), FaceVariable(mesh=mesh, value=second_in)
+        self.k.constrain(self._k_in, where=inlet)
+        getattr(self, self.second).constrain(self._second_in, where=inlet)
         self.wall_faces = np.flatnonzero(array(walls).astype(bool))
         self.wall_cells = face_cells(mesh)[0][self.wall_faces]
         self.y_p = face_distance(mesh, self.wall_faces)
@@ -115,6 +117,16 @@ class _WallFunctionModel:
         self.gain_k, self.sink_k = CellVariable(mesh=mesh, value=0.0), CellVariable(mesh=mesh, value=0.0)
         self.gain_2, self.sink_2 = CellVariable(mesh=mesh, value=0.0), CellVariable(mesh=mesh, value=0.0)
         self.div_in = CellVariable(mesh=mesh, value=0.0)
+
+    def set_inflow(self, k_in, second_in):
+        """New inflow values of k and the second variable on the same inlet faces (a warm start)."""
+        nf = self.mesh.numberOfFaces
+        k_in = np.broadcast_to(np.asarray(k_in, float), (nf,))
+        second_in = np.broadcast_to(np.asarray(second_in, float), (nf,))
+        if np.any(k_in[self.inlet] <= 0.0) or np.any(second_in[self.inlet] <= 0.0):
+            raise ValueError(f"{self.name}: the inflow's k and {self.second} must be > 0")
+        self._k_in.setValue(k_in)
+        self._second_in.setValue(second_in)
 
     def _wall(self, u, v):
         """Per wall face: (tau_w / rho [m2/s2], tangential speed U_p [m/s], k^0.5 C_mu^0.25 [m/s])."""

@@ -204,7 +204,7 @@ class GasModelSection:
                                        "to the gas's own at each re-projection or re-solve (1: plain substitution, which can "
                                        "swing between two states)")
     flow_iterations_per_update: int = param(
-        20, lo=0, hi=10_000_000,
+        10, lo=0, hi=10_000_000,
         doc="navier_stokes, steady runs: the flow, its density and the gas converge together, each cycle "
             "march_steps_per_update steps of the march, then the density moved by flow_relaxation and this many "
             "SIMPLE iterations (fewer when the change falls below flow_tolerance), until the march's residual, "

@@ -310,15 +310,16 @@ def test_the_flow_and_the_gas_solved_together_reach_the_nested_schemes_steady_st
     on the flow) and differ only in the path: the flow, its density and the gas iterated together
     (10 SIMPLE iterations every 10 march steps) end where the nested scheme (each solved to its
     tolerance at every update) ends, within what the tolerances (1e-3 in the flow, 1e-4 in the
-    march's residual) leave: on 6 x 12 the exit T differs by 0.06 K and every exit mass fraction by
-    at most 9.3e-4 of itself (CO; O2 1e-4), held: 0.5 K and 0.5 %; the nested scheme took 575 march
-    steps and 112 SIMPLE iterations, this one 120 and 100."""
+    march's residual, the largest change of any Y per residence time) leave: on 6 x 12 the exit T
+    differs by 0.06 K and the exit mass fractions by at most 6.9e-6 (O2; CO 3.9e-8, 9e-4 of
+    itself), held: 0.5 K and 2e-5; the nested scheme took 575 march steps and 112 SIMPLE
+    iterations, this one 120 and 100."""
     together = _steady(_simple_lab(6, 12, flow_iterations_per_update=10, march_steps_per_update=10))
     nested = _steady(_simple_lab(6, 12, flow_iterations_per_update=0))
     a, b = together.exit_state(), nested.exit_state()
     assert abs(a["T"] - b["T"]) < 0.5
     for name, y in b["Y"].items():
-        assert abs(a["Y"][name] - y) <= 5e-3 * y, name
+        assert abs(a["Y"][name] - y) < 2e-5, name
     assert together.flow_change < 1e-3 and together.residual < together.march.tolerance
 
 
@@ -343,3 +344,30 @@ def test_a_flow_not_steady_with_the_gas_within_flow_max_iterations_stops_clearly
                                            r"\(flow_max_iterations\): the flow still changes by"):
         m.solve_steady()
     assert m.step == 12
+
+
+def test_a_new_bed_gas_starts_the_simple_flow_warm_and_ends_where_a_cold_start_ends():
+    """The coupled loop's case: a steady run on the SIMPLE flow (6 x 12) takes a bed gas 10 % richer
+    in mass flux through the same faces; from the flow, density and gas as they are it reaches
+    the steady state a fresh model of that bed gas reaches, within the tolerances (flow 1e-3,
+    march 1e-4): the exit T 0.06 K apart, the mass fractions at most 8.4e-6 (O2; CmHn 2.5e-6),
+    held as in the test above, 0.5 K and 2e-5, in 32 SIMPLE iterations and 50 march steps against
+    the cold start's 101 and 120 (held: fewer)."""
+    import dataclasses
+
+    from coupled_grate.freeboard.model import FreeboardModel
+    s = _simple_lab(6, 12, flow_iterations_per_update=10, march_steps_per_update=10)
+    warm = _steady(s)
+    richer = dataclasses.replace(warm.bed, mass_flux=1.1 * warm.bed.mass_flux)
+    its, steps = warm.flow_iterations, warm.step
+    warm.apply(richer)
+    warm.solve_steady()
+    cold = FreeboardModel(furnace=s.furnace, segments=s.segments, walls=s.walls, outlet=s.outlet, nozzles=s.nozzles,
+                          gas=s.gas, radiation=s.radiation, march=s.march, bed_gas=richer)
+    cold.solve_steady()
+    a, b = warm.exit_state(), cold.exit_state()
+    assert a["mass_flow"] == pytest.approx(b["mass_flow"], rel=1e-12)
+    assert abs(a["T"] - b["T"]) < 0.5
+    for name, y in b["Y"].items():
+        assert abs(a["Y"][name] - y) < 2e-5, name
+    assert warm.flow_iterations - its < cold.flow_iterations and warm.step - steps < cold.step
