@@ -209,7 +209,8 @@ def run_freeboard(loaded, out, inputs=None, signals=None, *, progress=True, comm
 
     def report(step, residual):
         bar.update(1)
-        bar.set_postfix_str(f"residual {residual:.3g} (steady below {march.tolerance:g})")
+        flow = f", flow change {model.flow_change:.3g}" if model.follows_density and np.isfinite(model.flow_change) else ""
+        bar.set_postfix_str(f"residual {residual:.3g} (steady below {march.tolerance:g}){flow}")
         if time.monotonic() - saved[0] >= march.checkpoint_interval:
             checkpointer.save(model)
             saved[0] = time.monotonic()
@@ -267,7 +268,7 @@ def summary(model, out) -> str:
                       "k_omega_sst": "k-omega SST"}[model.turbulence_model]
         buoyancy = "with buoyancy" if model.gas_settings.buoyancy else "no buoyancy"
         lines.append(f"  flow: SIMPLE ({turbulence}, {buoyancy}) on the gas's density, {model.flow_iterations} "
-                     f"iterations in {model.flow_seconds:.1f} s, last flux change {model.flow_change:.2g} "
+                     f"iterations in {model.flow_seconds:.1f} s, last change of the flow {model.flow_change:.2g} "
                      f"(flow_tolerance {model.flow_tolerance:g})")
     walls = []
     for side, (rad, conv) in model.wall_losses().items():
