@@ -28,6 +28,10 @@ import numpy as np
 from .arrays import array, face_cells
 
 
+DIVERGED = 1e3     # a cell velocity changing by this x the largest speed in one iteration: diverged (observed
+                   # at the first iterations from rest: up to about 3; a diverging field ran on to 1e202 m/s)
+
+
 class NavierStokesFlow:
     """mesh (a FiPy mesh); nu [m2/s]; wall_velocity (2, n_faces) [m/s] on the `moving` faces
     (inlets, moving walls; 0 on other walls); outlet: face mask or None (a closed cavity);
@@ -246,10 +250,11 @@ class NavierStokesFlow:
                 change = np.nan
             scale = given if given > 0.0 else np.abs(np.vstack([array(self.u), array(self.v)])).max()
             change /= max(scale, 1e-300)                # relative to the boundary's speed, or the flow's own
-            if not np.isfinite(change):
-                raise RuntimeError(f"navier_stokes: SIMPLE diverged at iteration {k} (the velocity is not finite or "
-                                   "a linear system became singular): more under-relaxation (velocity, pressure), more "
-                                   "viscosity, or a finer mesh")
+            if not change < DIVERGED:
+                raise RuntimeError(f"navier_stokes: SIMPLE diverged at iteration {k} (the velocity is not finite, "
+                                   f"changed by more than {DIVERGED:g} times the largest speed, or a linear system "
+                                   "became singular): more under-relaxation (velocity, pressure), more viscosity, or a "
+                                   "finer mesh")
 
             history.append(change)
             if progress is not None:

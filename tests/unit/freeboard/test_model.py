@@ -249,13 +249,15 @@ def test_nozzles_sharing_a_face_mix_by_mass():
     assert got == pytest.approx(expected, rel=1e-9)
 
 
-@pytest.mark.slow                   # SIMPLE with k-epsilon re-solved with a steady freeboard 16 times, 3-4 min
-def test_the_turbulent_flow_mixes_the_secondary_air_and_burns_out_what_the_potential_flow_leaves():
+@pytest.mark.slow                   # SIMPLE with k-epsilon and the steady freeboard together, about 1 min
+def test_the_turbulent_flow_on_the_coarse_lab_mesh_recirculates_and_burns_out_more_co_than_the_potential_flow():
     """The lab scene (10 x 20) on the SIMPLE flow with k-epsilon on the gas's own density: the
     secondary-air jets penetrate and recirculate (gas flows down somewhere), nu_t varies cell by
     cell (the issue's imported RANS field had 6e-4 to 8e-3 m2/s), the balances close as on the
-    potential flow, and the jets' mixing burns out most of the CO the irrotational flow, whose jets
-    do not penetrate, leaves (exit CO 2.8e-4 against 1.3e-3, observed; held: below 0.3 of it)."""
+    potential flow, and on this mesh the jets' mixing burns out most of the CO the irrotational
+    flow leaves (exit CO 2.8e-4 against 1.3e-3, observed; held: below 0.3 of it). A property of
+    the coarse mesh, not of the furnace: at 20 x 40 and 40 x 80 the turbulent flow's exit CO is
+    1.1 and 1.7 times the potential flow's (validation.md, neither mesh-converged)."""
     import dataclasses
     s = lab_scene(10, 20, dt=0.1)
     potential = _steady(s)

@@ -162,3 +162,19 @@ def test_the_simple_flow_runs_on_the_furnace_outline_and_balances():
     b = m.balance()
     assert abs(b["mass_residual"]) < 1e-11 and b["element_residual"] < 5e-4 and abs(b["energy_residual"]) < 1e-3
     assert m.flow_change < 1e-3 and m.cell_velocity()[1].min() < 0.0
+
+
+def test_a_diverging_simple_flow_stops_with_its_own_message_before_the_gas_marches_on_it():
+    """k-epsilon on the WtE outline (0.5 m triangles), the inflows' turbulence at 5 % and a length
+    scale of 0.1 m (ten times the default, meant for the lab's centimetre slots; still little
+    nu_t for an 8 m furnace), diverges: the velocity grows from 34 m/s at the second iteration to
+    1e34 at the third and 1e202 at the seventh, still finite. The solve stops
+    there with SIMPLE's own message (a change over 1e3 times the largest speed in one iteration),
+    not after its first batch of iterations with a march that cannot find a temperature for the
+    field's enthalpy (what it did before the bound)."""
+    import dataclasses
+    s = outline_scene(0.5)
+    s = dataclasses.replace(s, gas=dataclasses.replace(s.gas, flow="navier_stokes", turbulence="k_epsilon",
+                                                       turbulent_viscosity=0.0, inflow_length_scale=0.1))
+    with pytest.raises(RuntimeError, match=r"SIMPLE diverged at iteration 3 "):
+        model_of(s)
