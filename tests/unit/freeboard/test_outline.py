@@ -147,13 +147,13 @@ def test_a_rectangle_refuses_an_outline_cell_size():
         load_scene_text(scene_text("freeboard_wte", freeboard__furnace__cell_size=0.5), "bad-rectangle")
 
 
-@pytest.mark.slow                   # gmsh, SIMPLE and a steady freeboard on 718 triangles, 2-3 minutes
+@pytest.mark.slow                   # gmsh, SIMPLE and a steady freeboard on 718 triangles, under a minute
 def test_the_simple_flow_runs_on_the_furnace_outline_and_balances():
     """flow = 'navier_stokes' on the WtE outline (gmsh triangles of 0.5 m: 718 cells), laminar nu +
-    the scene's constant nu_t 0.1 m2/s, on the gas's own density: the fluxes settle (observed 0.0011
-    then 0.00058 after 20 re-solves), the gas recirculates somewhere (v < 0: -0.13 m/s observed),
-    and the balances close as on the rectangle (mass 2.5e-16, elements 9e-5, energy 1.8e-4
-    observed; test_model.py's bounds)."""
+    the scene's constant nu_t 0.1 m2/s, on the gas's own density, flow and gas together: the flow
+    settles (its change 5.6e-4 after 106 SIMPLE iterations and 140 steps, observed), the gas
+    recirculates somewhere (v < 0: -0.13 m/s observed), and the balances close as on the
+    rectangle (mass 0, elements 2.8e-6, energy 6.1e-6 observed; test_model.py's bounds)."""
     import dataclasses
     s = outline_scene(0.5)
     s = dataclasses.replace(s, gas=dataclasses.replace(s.gas, flow="navier_stokes", flow_tolerance=1e-3))
