@@ -92,23 +92,18 @@ class _WallFunctionModel:
     def __init__(self, mesh, nu, inlet, k_in, second_in, walls, relaxation=0.6):
         from fipy import CellVariable, FaceVariable
         self.mesh, self.nu, self.alpha = mesh, float(nu), float(relaxation)
-        inlet = array(inlet).astype(bool)
-        nf = mesh.numberOfFaces
-        k_in = np.broadcast_to(np.asarray(k_in, float), (nf,))
-        second_in = np.broadcast_to(np.asarray(second_in, float), (nf,))
-        if np.any(k_in[inlet] <= 0.0) or np.any(second_in[inlet] <= 0.0):
-            raise ValueError(f"{self.name}: the inflow's k and {self.second} must be > 0")
-        self.k = CellVariable(mesh=mesh, value=float(k_in[inlet].mean()))
-        setattr(self, self.second, CellVariable(mesh=mesh, value=float(second_in[inlet].mean())))
-        self.inlet = inlet
-        self._k_in, self._second_in = FaceVariable(mesh=mesh, value=k_in), FaceVariable(mesh=mesh, value=second_in)
+        self.inlet = inlet = array(inlet).astype(bool)
+        self._k_in, self._second_in = FaceVariable(mesh=mesh, value=0.0), FaceVariable(mesh=mesh, value=0.0)
+        self.set_inflow(k_in, second_in)
+        self.k = CellVariable(mesh=mesh, value=float(array(self._k_in)[inlet].mean()))
+        setattr(self, self.second, CellVariable(mesh=mesh, value=float(array(self._second_in)[inlet].mean())))
         self.k.constrain(self._k_in, where=inlet)
         getattr(self, self.second).constrain(self._second_in, where=inlet)
         self.wall_faces = np.flatnonzero(array(walls).astype(bool))
         self.wall_cells = face_cells(mesh)[0][self.wall_faces]
         self.y_p = face_distance(mesh, self.wall_faces)
         self.wall_normals = array(mesh.faceNormals)[:, self.wall_faces]
-        self.wall_mask = np.zeros(nf, bool)
+        self.wall_mask = np.zeros(mesh.numberOfFaces, bool)
         self.wall_mask[self.wall_faces] = True
         count = np.bincount(self.wall_cells, minlength=mesh.numberOfCells).astype(float)
         self.walled, self.wall_count = count > 0, np.maximum(count, 1.0)
@@ -119,7 +114,7 @@ class _WallFunctionModel:
         self.div_in = CellVariable(mesh=mesh, value=0.0)
 
     def set_inflow(self, k_in, second_in):
-        """New inflow values of k and the second variable on the same inlet faces (a warm start)."""
+        """The inflow values of k and the second variable on the inlet faces (set anew: a warm start)."""
         nf = self.mesh.numberOfFaces
         k_in = np.broadcast_to(np.asarray(k_in, float), (nf,))
         second_in = np.broadcast_to(np.asarray(second_in, float), (nf,))
