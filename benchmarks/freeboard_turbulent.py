@@ -1,8 +1,8 @@
 """The lab freeboard (freeboard_lab_pellets) on the potential flow and on the SIMPLE flow with a
 turbulence model (k-epsilon, k-omega SST), side by side: exit T, CO, hydrocarbons and O2 per mesh
 (the mesh convergence of each), the wall time split between the flow solve and the march
-(species, enthalpy, radiation; with SIMPLE the flow is solved again after each steady march until
-it follows the gas's density), and a figure of T and CO with the velocity on the finest mesh
+(species, enthalpy, radiation; with SIMPLE the flow follows the gas's density, iterated with
+it), and a figure of T and CO with the velocity on the finest mesh
 (the potential flow and the first turbulence model).
 
     python benchmarks/freeboard_turbulent.py [--meshes 10x20 20x40] [--models k_epsilon k_omega_sst]

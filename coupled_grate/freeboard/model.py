@@ -213,11 +213,12 @@ class FreeboardModel:
         speed = np.hypot(*given)
         k_in = np.where(blowing, 1.5 * (self.gas_settings.inflow_turbulence_intensity * speed) ** 2, 1.0)
         eps_in = C_MU ** 0.75 * k_in ** 1.5 / self.gas_settings.inflow_length_scale
+        second_in = eps_in if self.turbulence_model == "k_epsilon" else eps_in / (C_MU * k_in)   # eps or omega
         ns = getattr(self, "navier_stokes", None)
         if ns is not None and np.array_equal(ns.moving, blowing):
             ns.set_walls(given, rho_own)
             if ns.turbulence is not None:
-                ns.turbulence.set_inflow(k_in, eps_in if ns.turbulence.second == "eps" else eps_in / (C_MU * k_in))
+                ns.turbulence.set_inflow(k_in, second_in)
             return self._solve_navier_stokes(self.flow_batch)
         X = self.bed.Y / self.mech.W
         X /= X.sum(axis=1, keepdims=True)
@@ -228,10 +229,8 @@ class FreeboardModel:
         if self.turbulence_model != "none":
             from .turbulence import KEpsilon, KOmegaSST
             walls = array(g.mesh.exteriorFaces).astype(bool) & ~blowing & ~array(outlet).astype(bool)
-            if self.turbulence_model == "k_epsilon":
-                turbulence = KEpsilon(g.mesh, nu, blowing, k_in, eps_in, walls)
-            else:
-                turbulence = KOmegaSST(g.mesh, nu, blowing, k_in, eps_in / (C_MU * k_in), walls)
+            model = KEpsilon if self.turbulence_model == "k_epsilon" else KOmegaSST
+            turbulence = model(g.mesh, nu, blowing, k_in, second_in, walls)
         self.navier_stokes = NavierStokesFlow(g.mesh, nu, given, blowing, outlet, turbulence=turbulence,
                                               density=density, viscosity=density * nu, boundary_density=rho_own,
                                               gravity=(0.0, -GRAVITY) if self.gas_settings.buoyancy else None)
