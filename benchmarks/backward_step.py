@@ -83,11 +83,11 @@ def build(nx, ny, model="k_epsilon"):
     flow = NavierStokesFlow(mesh, 1.0 / RE_H, wall_velocity, inlet, outlet=right, turbulence=turbulence)
     xc, yc = array(mesh.cellCenters)                      # start: at rest, k and eps of the inflow's profile
     U0, k0, e0 = inflow_profile(np.minimum(np.abs(yc - 1.0), 9.0 - yc))
-    turbulence.k.setValue(k0)
+    turbulence.k[:] = k0
     if model == "k_epsilon":
-        turbulence.eps.setValue(e0)
+        turbulence.eps[:] = e0
     else:
-        turbulence.omega.setValue(e0 / (C_MU * k0))
+        turbulence.omega[:] = e0 / (C_MU * k0)
     return mesh, flow, dx
 
 
@@ -95,7 +95,7 @@ def reattachment(flow, dx):
     """x_r [h]: where the floor cells' u turns from negative to positive (linear between cells)."""
     nx = len(dx)
     xc = np.cumsum(dx) - 0.5 * dx
-    u = np.asarray(flow.u.value)[:nx]
+    u = flow.u[:nx]
     back = np.flatnonzero(u < 0.0)
     if not back.size:
         return 0.0

@@ -145,20 +145,20 @@ def build(nx, ny, coflow=0.03, model="k_epsilon", length=LENGTH, height=HEIGHT, 
         v0, p0 = np.zeros_like(u0), np.zeros_like(u0)
     else:
         u0, v0, p0, k0, e0 = interpolated(start, xc, yc)
-    flow.u.setValue(u0)
-    flow.v.setValue(v0)
-    flow.p.setValue(p0)
-    turbulence.k.setValue(k0)
+    flow.u[:] = u0
+    flow.v[:] = v0
+    flow.p[:] = p0
+    turbulence.k[:] = k0
     if hasattr(turbulence, "eps"):
-        turbulence.eps.setValue(e0)
+        turbulence.eps[:] = e0
     elif hasattr(turbulence, "omega"):
-        turbulence.omega.setValue(e0 / (C_MU * k0))
+        turbulence.omega[:] = e0 / (C_MU * k0)
     if start is not None:                # a converged field: convect with it from the first iteration
         face = np.vstack([face_mean(mesh, u0), face_mean(mesh, v0)])
         face[:, flow.closed] = wall_velocity[:, flow.closed]
         normals = array(mesh.faceNormals)
-        flow.velocity.setValue(face)
-        flow.out_flux.setValue(np.where(right, np.maximum((face * normals).sum(axis=0), 0.0), 0.0) * normals)
+        flow.velocity[:] = face
+        flow.out_flux[:] = np.where(right, np.maximum((face * normals).sum(axis=0), 0.0), 0.0) * normals
     return mesh, flow, dx, dy
 
 
@@ -196,7 +196,7 @@ def profiles(flow, dx, dy, coflow, stations=STATIONS, reference="outer"):
     nx, ny = len(dx), len(dy)
     xc = np.cumsum(dx) - 0.5 * dx
     yc = np.cumsum(dy) - 0.5 * dy - 0.5 * dy.sum()
-    u = np.asarray(flow.u.value).reshape(ny, nx)            # Grid2D: x fastest
+    u = flow.u.reshape(ny, nx)            # Grid2D: x fastest
     mid = ny // 2
     half, centre, outer = [], [], []
     for xs in stations:
@@ -266,8 +266,8 @@ def main():
     if a.save:
         from coupled_grate.freeboard.turbulence import C_MU
         t = flow.turbulence
-        eps = t.eps.value if hasattr(t, "eps") else C_MU * t.k.value * t.omega.value
-        np.savez(a.save, u=flow.u.value, v=flow.v.value, p=flow.p.value, k=t.k.value, eps=eps, nu_t=t.nu_t(),
+        eps = t.eps if hasattr(t, "eps") else C_MU * t.k * t.omega
+        np.savez(a.save, u=flow.u, v=flow.v, p=flow.p, k=t.k, eps=eps, nu_t=t.nu_t(),
                  dx=dx, dy=dy, coflow=a.coflow)
     print("  x/b   u_e     y_1/2  (u-u_e)_c (U0/(u-u_e)_c)^2 | over U_c: y_1/2  (u-U_c)_c")
     for xs, e, h, c, hc, cc in zip(STATIONS, outer, half, centre, half_c, centre_c):

@@ -526,18 +526,17 @@ class FreeboardModel:
         cells = np.asarray(st["flow_cells"], float)
         if cells.shape != (6, self.grid.n_cells):
             raise ValueError(f"the checkpoint's flow has shape {cells.shape}, this scene's (6, {self.grid.n_cells})")
-        for var, value in zip((ns.u, ns.v, ns.p, ns.p_corr), cells[:4]):
-            var.setValue(value)
+        ns.u, ns.v, ns.p, ns.p_corr = (np.array(c) for c in cells[:4])
         faces = np.asarray(st["flow_faces"], float)
-        ns.velocity.setValue(faces[:2])
+        ns.velocity[:] = faces[:2]
         ns.set_density(cells[4], cells[5])
-        ns.out_flux.setValue(faces[2:])
-        ns.out_mass.setValue(ns.rho_f * faces[2:])
+        ns.out_flux[:] = faces[2:]
+        ns.out_mass[:] = ns.rho_f * faces[2:]
         if ns.turbulence is not None:
             t = ns.turbulence
-            t.k.setValue(st["turbulence"][0])
-            getattr(t, t.second).setValue(st["turbulence"][1])
-            t.restored(ns.u, ns.v)
+            t.k = np.array(st["turbulence"][0], float)
+            setattr(t, t.second, np.array(st["turbulence"][1], float))
+            t.restored(ns.velocity_gradients())
             self.nu_t = t.nu_t()
         m, _, _, outlet = self._inflow_state
         normals = array(self.grid.mesh.faceNormals)

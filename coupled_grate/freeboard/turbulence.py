@@ -60,9 +60,10 @@ SST_2 = dict(alpha=0.44, beta=0.0828, sigma_k=1.0, sigma_w=0.856)        # the o
 A1 = 0.31
 
 
-def strain_rate_squared(u, v):
-    """S^2 = 2 S_ij S_ij = 2 u_x^2 + 2 v_y^2 + (u_y + v_x)^2 per cell [1/s2] of the cell velocities."""
-    gu, gv = array(u.grad), array(v.grad)
+def strain_rate_squared(gradients):
+    """S^2 = 2 S_ij S_ij = 2 u_x^2 + 2 v_y^2 + (u_y + v_x)^2 per cell [1/s2] of the velocity
+    gradients (grad u, grad v), (2, n_cells) each [1/s]."""
+    gu, gv = gradients
     return 2.0 * gu[0] ** 2 + 2.0 * gv[1] ** 2 + (gu[1] + gv[0]) ** 2
 
 
@@ -85,20 +86,19 @@ def wall_distance(mesh, faces):
 class _WallFunctionModel:
     """What both models share: k [m2/s2] and a second variable on `mesh` with laminar nu [m2/s];
     inlet: face mask with their inflow values (arrays over the faces or scalars); walls: face mask
-    of the no-slip walls (wall functions); relaxation of both per iteration."""
+    of the no-slip walls (wall functions); relaxation of both per iteration. k and the second
+    variable are arrays over the cells."""
 
     second = ""                                     # the second variable's name
 
     def __init__(self, mesh, nu, inlet, k_in, second_in, walls, relaxation=0.6):
-        from fipy import CellVariable, FaceVariable
+        from .finite_volume import FiniteVolume
         self.mesh, self.nu, self.alpha = mesh, float(nu), float(relaxation)
+        self.fv = FiniteVolume(mesh)
         self.inlet = inlet = array(inlet).astype(bool)
-        self._k_in, self._second_in = FaceVariable(mesh=mesh, value=0.0), FaceVariable(mesh=mesh, value=0.0)
         self.set_inflow(k_in, second_in)
-        self.k = CellVariable(mesh=mesh, value=float(array(self._k_in)[inlet].mean()))
-        setattr(self, self.second, CellVariable(mesh=mesh, value=float(array(self._second_in)[inlet].mean())))
-        self.k.constrain(self._k_in, where=inlet)
-        getattr(self, self.second).constrain(self._second_in, where=inlet)
+        self.k = np.full(mesh.numberOfCells, self._k_in[inlet].mean())
+        setattr(self, self.second, np.full(mesh.numberOfCells, self._second_in[inlet].mean()))
         self.wall_faces = np.flatnonzero(array(walls).astype(bool))
         self.wall_cells = face_cells(mesh)[0][self.wall_faces]
         self.y_p = face_distance(mesh, self.wall_faces)
@@ -107,11 +107,6 @@ class _WallFunctionModel:
         self.wall_mask[self.wall_faces] = True
         count = np.bincount(self.wall_cells, minlength=mesh.numberOfCells).astype(float)
         self.walled, self.wall_count = count > 0, np.maximum(count, 1.0)
-        self.gamma_k = FaceVariable(mesh=mesh, value=self.nu)
-        self.gamma_2 = FaceVariable(mesh=mesh, value=self.nu)
-        self.gain_k, self.sink_k = CellVariable(mesh=mesh, value=0.0), CellVariable(mesh=mesh, value=0.0)
-        self.gain_2, self.sink_2 = CellVariable(mesh=mesh, value=0.0), CellVariable(mesh=mesh, value=0.0)
-        self.div_in = CellVariable(mesh=mesh, value=0.0)
 
     def set_inflow(self, k_in, second_in):
         """The inflow values of k and the second variable on the inlet faces (set anew: a warm start)."""
@@ -120,16 +115,19 @@ class _WallFunctionModel:
         second_in = np.broadcast_to(np.asarray(second_in, float), (nf,))
         if np.any(k_in[self.inlet] <= 0.0) or np.any(second_in[self.inlet] <= 0.0):
             raise ValueError(f"{self.name}: the inflow's k and {self.second} must be > 0")
-        self._k_in.setValue(k_in)
-        self._second_in.setValue(second_in)
+        self._k_in, self._second_in = k_in.copy(), second_in.copy()
+
+    def fixed(self, name):
+        """The inflow's values of k or the second variable (faces fixed, values)."""
+        return self.inlet, self._k_in if name == "k" else self._second_in
 
     def _wall(self, u, v):
         """Per wall face: (tau_w / rho [m2/s2], tangential speed U_p [m/s], k^0.5 C_mu^0.25 [m/s])."""
         c = self.wall_cells
-        vel = np.vstack([array(u)[c], array(v)[c]])
+        vel = np.vstack([u[c], v[c]])
         normal = vel - (vel * self.wall_normals).sum(axis=0) * self.wall_normals
         U = np.hypot(*normal)
-        u_k = C_MU ** 0.25 * np.sqrt(array(self.k)[c])
+        u_k = C_MU ** 0.25 * np.sqrt(self.k[c])
         y_star = u_k * self.y_p / self.nu
         log = np.log(np.maximum(E_LOG * y_star, 1.0 + 1e-12))
         tau = np.where(y_star >= Y_STAR_SUBLAYER, KAPPA * u_k * U / log, self.nu * U / self.y_p)
@@ -148,9 +146,9 @@ class _WallFunctionModel:
         P = np.minimum(nu_t * S2, limit)
         return np.where(self.walled, self._per_wall_cell(tau * u_k / (KAPPA * self.y_p)), P)
 
-    def restored(self, u, v):
+    def restored(self, gradients):
         """After k and the second variable were set from a checkpoint: what the last sweep left
-        besides them, from the cell velocities u, v (the SST's strain rate; nothing for k-epsilon)."""
+        besides them, from the velocity gradients (the SST's strain rate; nothing for k-epsilon)."""
 
     def face_viscosity(self, u, v):
         """nu + nu_t on every face (the mean of its cells'), the wall faces' by the wall function
@@ -161,27 +159,27 @@ class _WallFunctionModel:
             face[self.wall_faces] = np.where(U > 0.0, tau * self.y_p / U, self.nu)
         return face
 
-    def _diffusivity(self, face_var, per_cell):
+    def _diffusivity(self, per_cell):
         """nu + per_cell (a cell field, averaged to the faces) on the faces; 0 on the walls."""
-        face_var.setValue(np.where(self.wall_mask, 0.0, self.nu + face_mean(self.mesh, per_cell)))
+        return np.where(self.wall_mask, 0.0, self.nu + face_mean(self.mesh, per_cell))
 
     def _split_divergence(self, velocity):
-        """(div u)- as an implicit gain and (div u)+ per cell: convection less phi div u, bounded
-        while the flow is not yet conservative (the gain implicit, the loss explicit)."""
-        div = array(velocity.divergence)
-        self.div_in.setValue(np.minimum(div, 0.0))
-        return np.maximum(div, 0.0)
+        """(div u)- per cell, an implicit gain, and (div u)+, the explicit loss: convection less phi
+        div u, bounded while the flow is not yet conservative."""
+        div = self.fv.divergence(velocity)
+        return np.minimum(div, 0.0), np.maximum(div, 0.0)
 
-    def _sweep(self, var, name, gamma, source, sink, velocity, outflow_sink):
-        """One relaxed sweep of div(u var) - var div u = div(gamma grad var) + source - sink var,
-        carried out through the outlet; RuntimeError if var is not positive afterwards."""
-        from fipy import DiffusionTerm, ImplicitSourceTerm, PowerLawConvectionTerm
-        eq = (DiffusionTerm(coeff=gamma) - PowerLawConvectionTerm(coeff=velocity) + ImplicitSourceTerm(coeff=self.div_in)
-              - ImplicitSourceTerm(coeff=outflow_sink) + source - ImplicitSourceTerm(coeff=sink))
-        eq.sweep(var=var, underRelaxation=self.alpha)
-        value = array(var)
+    def _sweep(self, name, gamma, source, sink, velocity, outflow_sink, div_in):
+        """One relaxed sweep of div(u var) - var div u = div(gamma grad var) + source - sink var
+        for the variable `name`, carried out through the outlet (the implicit outflow_sink), with
+        the implicit gain div_in <= 0 of `_split_divergence`; RuntimeError if it is not positive
+        afterwards."""
+        fv = self.fv
+        L, b = fv.equation(gamma, velocity, sink + outflow_sink - div_in, source, self.fixed(name))
+        value = fv.solve(L, b, getattr(self, name), self.alpha)[0]
         if not np.all(value > 0.0) or not np.all(np.isfinite(value)):
             raise RuntimeError(f"{self.name}: {name} not positive in {int(np.sum(~(value > 0.0)))} cells")
+        setattr(self, name, value)
 
 
 class KEpsilon(_WallFunctionModel):
@@ -194,25 +192,22 @@ class KEpsilon(_WallFunctionModel):
 
     def nu_t(self):
         """C_mu k^2 / eps per cell [m2/s]."""
-        return C_MU * array(self.k) ** 2 / array(self.eps)
+        return C_MU * self.k ** 2 / self.eps
 
-    def update(self, u, v, velocity, outflow_sink):
-        """One relaxed sweep of k, then eps, on the flow's cell velocities u, v and face velocity
-        (FaceVariable); outflow_sink: the outlet's implicit sink coefficient (a cell variable)."""
-        k, eps = array(self.k), array(self.eps)
+    def update(self, u, v, gradients, velocity, outflow_sink):
+        """One relaxed sweep of k, then eps, on the flow's cell velocities u, v, their gradients
+        (grad u, grad v) and the face velocity (2, n_faces); outflow_sink: the outlet's implicit
+        sink coefficient per cell [1/s]."""
+        k, eps = self.k, self.eps
         nu_t = self.nu_t()
-        P = self._production(strain_rate_squared(u, v), nu_t, u, v, LIMIT * eps)
+        P = self._production(strain_rate_squared(gradients), nu_t, u, v, LIMIT * eps)
         eps_wall = self._per_wall_cell(C_MU ** 0.75 * k[self.wall_cells] ** 1.5 / (KAPPA * self.y_p))
-        self._diffusivity(self.gamma_k, nu_t / SIGMA_K)
-        self._diffusivity(self.gamma_2, nu_t / SIGMA_E)
-        div_out = self._split_divergence(velocity)
-        self.gain_k.setValue(P + div_out * k)
-        self.sink_k.setValue(eps / k)
-        self._sweep(self.k, "k", self.gamma_k, self.gain_k, self.sink_k, velocity, outflow_sink)
-        k = array(self.k)
-        self.gain_2.setValue(np.where(self.walled, BIG * eps_wall, C1 * P * eps / k + div_out * eps))
-        self.sink_2.setValue(np.where(self.walled, BIG, C2 * eps / k))
-        self._sweep(self.eps, "eps", self.gamma_2, self.gain_2, self.sink_2, velocity, outflow_sink)
+        div_in, div_out = self._split_divergence(velocity)
+        self._sweep("k", self._diffusivity(nu_t / SIGMA_K), P + div_out * k, eps / k, velocity, outflow_sink, div_in)
+        k = self.k
+        self._sweep("eps", self._diffusivity(nu_t / SIGMA_E),
+                    np.where(self.walled, BIG * eps_wall, C1 * P * eps / k + div_out * eps),
+                    np.where(self.walled, BIG, C2 * eps / k), velocity, outflow_sink, div_in)
 
 
 class KOmegaSST(_WallFunctionModel):
@@ -225,29 +220,36 @@ class KOmegaSST(_WallFunctionModel):
         super().__init__(mesh, nu, inlet, k_in, omega_in, walls, relaxation)
         self.d = np.maximum(wall_distance(mesh, self.wall_faces), 1e-300)
         self.S2 = np.zeros(mesh.numberOfCells)           # the last sweep's strain rate, for nu_t
+        self._blended = (None, None, None)                 # (k, omega, blending()) of the last call
 
-    def restored(self, u, v):
-        self.S2 = strain_rate_squared(u, v)
+    def restored(self, gradients):
+        self.S2 = strain_rate_squared(gradients)
 
     def blending(self):
-        """(F1, F2) per cell from k, omega and the wall distance."""
-        k, w, d, nu = array(self.k), array(self.omega), self.d, self.nu
+        """(F1, F2, CD_raw) per cell from k, omega and the wall distance, CD_raw = 2 sigma_w2 grad
+        k . grad omega / omega; computed once for each k and omega (the sweeps replace the arrays)."""
+        k, w, d, nu = self.k, self.omega, self.d, self.nu
+        if self._blended[0] is k and self._blended[1] is w:
+            return self._blended[2]
+        fv = self.fv
         root = np.sqrt(k) / (C_MU * w * d)
         viscous = 500.0 * nu / (d ** 2 * w)
-        cross = 2.0 * SST_2["sigma_w"] * (array(self.k.grad) * array(self.omega.grad)).sum(axis=0) / w
+        grads = fv.gradient(k, self.fixed("k")) * fv.gradient(w, self.fixed("omega"))
+        cross = 2.0 * SST_2["sigma_w"] * grads.sum(axis=0) / w
         arg1 = np.minimum(np.maximum(root, viscous), 4.0 * SST_2["sigma_w"] * k / (np.maximum(cross, 1e-10) * d ** 2))
         arg2 = np.maximum(2.0 * root, viscous)
-        return np.tanh(arg1 ** 4), np.tanh(arg2 ** 2), cross
+        self._blended = (k, w, (np.tanh(arg1 ** 4), np.tanh(arg2 ** 2), cross))
+        return self._blended[2]
 
     def nu_t(self):
         """a1 k / max(a1 omega, S F2) per cell [m2/s] (S of the last sweep; 0 before the first)."""
         F2 = self.blending()[1]
-        return A1 * array(self.k) / np.maximum(A1 * array(self.omega), np.sqrt(self.S2) * F2)
+        return A1 * self.k / np.maximum(A1 * self.omega, np.sqrt(self.S2) * F2)
 
-    def update(self, u, v, velocity, outflow_sink):
+    def update(self, u, v, gradients, velocity, outflow_sink):
         """One relaxed sweep of k, then omega (arguments as KEpsilon.update)."""
-        self.S2 = strain_rate_squared(u, v)
-        k, w = array(self.k), array(self.omega)
+        self.S2 = strain_rate_squared(gradients)
+        k, w = self.k, self.omega
         F1, F2, cross = self.blending()
         phi = {key: F1 * SST_1[key] + (1.0 - F1) * SST_2[key] for key in SST_1}
         nu_t = A1 * k / np.maximum(A1 * w, np.sqrt(self.S2) * F2)
@@ -256,14 +258,11 @@ class KOmegaSST(_WallFunctionModel):
         y = self.y_p
         w_wall = self._per_wall_cell(np.hypot(np.sqrt(k[c]) / (C_MU ** 0.25 * KAPPA * y),
                                               6.0 * self.nu / (SST_1["beta"] * y ** 2)))
-        self._diffusivity(self.gamma_k, phi["sigma_k"] * nu_t)
-        self._diffusivity(self.gamma_2, phi["sigma_w"] * nu_t)
-        div_out = self._split_divergence(velocity)
-        self.gain_k.setValue(P + div_out * k)
-        self.sink_k.setValue(C_MU * w)
-        self._sweep(self.k, "k", self.gamma_k, self.gain_k, self.sink_k, velocity, outflow_sink)
+        div_in, div_out = self._split_divergence(velocity)
+        self._sweep("k", self._diffusivity(phi["sigma_k"] * nu_t), P + div_out * k, C_MU * w, velocity, outflow_sink,
+                    div_in)
         cross = (1.0 - F1) * cross                        # 2 (1 - F1) sigma_w2 grad k . grad omega / omega
-        self.gain_2.setValue(np.where(self.walled, BIG * w_wall,
-                                      phi["alpha"] * self.S2 + np.maximum(cross, 0.0) + div_out * w))
-        self.sink_2.setValue(np.where(self.walled, BIG, phi["beta"] * w + np.maximum(-cross, 0.0) / w))
-        self._sweep(self.omega, "omega", self.gamma_2, self.gain_2, self.sink_2, velocity, outflow_sink)
+        self._sweep("omega", self._diffusivity(phi["sigma_w"] * nu_t),
+                    np.where(self.walled, BIG * w_wall, phi["alpha"] * self.S2 + np.maximum(cross, 0.0) + div_out * w),
+                    np.where(self.walled, BIG, phi["beta"] * w + np.maximum(-cross, 0.0) / w), velocity, outflow_sink,
+                    div_in)

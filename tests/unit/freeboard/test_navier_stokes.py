@@ -32,7 +32,7 @@ def cavity_errors(n, Re):
     wall[0, lid] = 1.0
     flow = NavierStokesFlow(mesh, 1.0 / Re, wall, lid)
     flow.solve(tolerance=1e-6, max_iterations=8000)
-    u, v = (np.asarray(c.value).reshape(n, n) for c in (flow.u, flow.v))
+    u, v = (c.reshape(n, n) for c in (flow.u, flow.v))
     centres = (np.arange(n) + 0.5) / n
     line = np.r_[0.0, centres, 1.0]
     u_mid = np.r_[0.0, 0.5 * (u[:, n // 2 - 1] + u[:, n // 2]), 1.0]
@@ -73,7 +73,7 @@ def test_a_channel_develops_poiseuille_flow():
     wall[1, bottom] = 1.0
     flow = NavierStokesFlow(mesh, 0.1, wall, bottom, outlet=top)
     flow.solve(tolerance=1e-7, max_iterations=4000)
-    v = np.asarray(flow.v.value).reshape(64, 16)
+    v = flow.v.reshape(64, 16)
     x = (np.arange(16) + 0.5) / 16
     row = int(3.0 / (4.0 / 64))
     assert np.abs(v[row] - 6.0 * x * (1.0 - x)).max() < 0.01 * 1.5
@@ -94,7 +94,7 @@ def test_a_channel_of_varying_density_develops_the_poiseuille_profile_its_mass_f
     wall[1, bottom] = 1.0 / (1.0 + 3.0 * np.asarray(mesh.faceCenters)[0][bottom])
     flow = NavierStokesFlow(mesh, 0.1, wall, bottom, outlet=top, density=rho, viscosity=0.1)
     flow.solve(tolerance=1e-7, max_iterations=4000)
-    v = np.asarray(flow.v.value).reshape(64, 16)
+    v = flow.v.reshape(64, 16)
     x = (np.arange(16) + 0.5) / 16
     row = int(3.0 / (4.0 / 64))
     assert np.abs(v[row] - 0.4 * 6.0 * x * (1.0 - x)).max() < 0.01 * 0.6
@@ -115,7 +115,7 @@ def test_a_stably_stratified_gas_at_rest_stays_at_rest():
                             density=rho, viscosity=1e-3, gravity=(0.0, -9.81))
     for _ in range(50):
         flow.iterate()
-    assert max(np.abs(flow.u.value).max(), np.abs(flow.v.value).max()) < 1e-6
+    assert max(np.abs(flow.u).max(), np.abs(flow.v).max()) < 1e-6
 
 
 @pytest.mark.slow                   # gmsh and 100 SIMPLE iterations on 944 triangles
@@ -133,7 +133,7 @@ def test_on_triangles_the_stratified_gas_stays_nearly_at_rest():
                             viscosity=1e-3, gravity=(0.0, -9.81))
     for _ in range(100):
         flow.iterate()
-    assert max(np.abs(flow.u.value).max(), np.abs(flow.v.value).max()) < 1e-3
+    assert max(np.abs(flow.u).max(), np.abs(flow.v).max()) < 1e-3
 
 
 def test_gas_between_plates_of_different_density_rises_and_falls_as_the_analytic_profile():
@@ -152,7 +152,7 @@ def test_gas_between_plates_of_different_density_rises_and_falls_as_the_analytic
     flow = NavierStokesFlow(mesh, mu, np.zeros((2, mesh.numberOfFaces)), np.asarray(mesh.facesTop, bool),
                             density=rho, viscosity=mu, gravity=(0.0, -g))
     flow.solve(tolerance=1e-6, max_iterations=3000)
-    v = np.asarray(flow.v.value).reshape(64, 16)[32]
+    v = flow.v.reshape(64, 16)[32]
     xc = x[:16]
     xs = np.linspace(-b, b, 20001)
     rising = lambda z: s * g / (6 * mu) * (b * b * z - z ** 3)            # noqa: E731  mu v'' = -s x g

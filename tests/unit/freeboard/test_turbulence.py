@@ -18,16 +18,17 @@ def decay(nx, U=10.0, L=1.0, k0=1e-2, eps0=0.1, model=KEpsilon):
     normals = np.asarray(mesh.faceNormals)
     second = eps0 if model is KEpsilon else eps0 / (C_MU * k0)
     turbulence = model(mesh, 1.5e-5, left, k0, second, np.zeros(mesh.numberOfFaces, bool))
-    u, v = fipy.CellVariable(mesh=mesh, value=U), fipy.CellVariable(mesh=mesh, value=0.0)
+    u, v = np.full(mesh.numberOfCells, U), np.zeros(mesh.numberOfCells)
     horizontal = np.abs(normals[0]) > 0.5
-    velocity = fipy.FaceVariable(mesh=mesh, rank=1, value=np.where(horizontal, U, 0.0) * np.array([[1.0], [0.0]]))
-    out = fipy.FaceVariable(mesh=mesh, rank=1, value=np.where(right, U, 0.0) * np.array([[1.0], [0.0]]))
+    velocity = np.where(horizontal, U, 0.0) * np.array([[1.0], [0.0]])
+    out = np.where(right, U, 0.0) * np.array([[1.0], [0.0]])
+    gradients = (np.zeros((2, mesh.numberOfCells)),) * 2        # a uniform stream: no shear
     for _ in range(300):
-        before = np.array(turbulence.k.value)
-        turbulence.update(u, v, velocity, out.divergence)
-        if np.abs(np.asarray(turbulence.k.value) - before).max() < 1e-12 * k0:
+        before = turbulence.k
+        turbulence.update(u, v, gradients, velocity, turbulence.fv.divergence(out))
+        if np.abs(turbulence.k - before).max() < 1e-12 * k0:
             break
-    return np.asarray(mesh.cellCenters)[0], np.asarray(turbulence.k.value), (U, k0, eps0)
+    return np.asarray(mesh.cellCenters)[0], turbulence.k, (U, k0, eps0)
 
 
 def test_turbulence_carried_by_a_uniform_stream_decays_as_the_model_says():
@@ -88,12 +89,12 @@ def test_the_wall_shear_follows_the_log_law_of_the_wall_cell():
     nu, u_tau = 1.5e-5, 0.3
     t = KEpsilon(mesh, nu, np.zeros(mesh.numberOfFaces, bool), 1.0, 1.0, bottom)
     y_p = 0.005
-    t.k.setValue(u_tau ** 2 / np.sqrt(C_MU))
+    t.k[:] = u_tau ** 2 / np.sqrt(C_MU)
     U = u_tau * np.log(E_LOG * y_p * u_tau / nu) / KAPPA
-    u, v = fipy.CellVariable(mesh=mesh, value=U), fipy.CellVariable(mesh=mesh, value=0.0)
+    u, v = np.full(mesh.numberOfCells, U), np.zeros(mesh.numberOfCells)
     tau, U_p, _ = t._wall(u, v)
     assert tau[0] == pytest.approx(u_tau ** 2, rel=1e-12) and U_p[0] == pytest.approx(U, rel=1e-12)
-    t.k.setValue(1e-8)
+    t.k[:] = 1e-8
     tau, _, _ = t._wall(u, v)
     assert tau[0] == pytest.approx(nu * U / y_p, rel=1e-12)
 
