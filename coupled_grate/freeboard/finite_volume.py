@@ -19,8 +19,8 @@ centre-to-face on the boundary):
   ImplicitSourceTerm(-sink) + source (no non-orthogonal correction, as FiPy's DiffusionTerm):
   sum_f gamma_f A_f (phi_2 - phi_1) / d_f - sum_f G_f phi_f^pl - sink V phi + source V = 0, with
   G_f = F_f . n_f A_f and the power-law face value phi_f^pl = alpha_f phi_1 + (1 - alpha_f)
-  phi_2 of Patankar (1980, eq. 5.64 as FiPy writes it) at the Peclet number G_f / (gamma_f
-  A_f / d_f); a fixed boundary value enters the diffusion over the centre-to-face distance and
+  phi_2 of Patankar (1980, eq. 5.64 as FiPy writes it; or the exponential scheme's, eq. 5.43)
+  at the Peclet number G_f / (gamma_f A_f / d_f); a fixed boundary value enters the diffusion over the centre-to-face distance and
   the convection at the same weight; a free boundary face carries nothing.
 """
 from __future__ import annotations
@@ -33,6 +33,18 @@ from .arrays import array
 
 LARGE = 1e20                        # FiPy's Peclet number on a face with no diffusion (pure upwind)
 SMALL_PECLET = 1e-3                 # FiPy's power law: |P| below this is taken as this
+
+
+def exponential_weight(P):
+    """alpha(P) of the exponential scheme, the exact face value of steady 1-D convection-diffusion
+    (Patankar 1980, eq. 5.43; FiPy's _ExponentialConvectionTermAlpha)."""
+    P = np.where(np.abs(P) < SMALL_PECLET, SMALL_PECLET, P)
+    alpha = np.where(P > 101.0, (P - 1.0) / P, 0.5)
+    Pmin = np.minimum(P, 102.0)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        e = np.exp(Pmin)
+        return np.where((np.abs(Pmin) > SMALL_PECLET) & (Pmin <= 101.0), ((Pmin - 1.0) * e + 1.0) / (Pmin * (e - 1.0)),
+                        alpha)
 
 
 def power_law_weight(P):
@@ -87,6 +99,17 @@ class FiniteVolume:
             value = np.where(fixed[0], fixed[1], value)
         return value
 
+    def harmonic_face_value(self, phi):
+        """The harmonic mean of a positive cell field on every face, weighted as face_value (FiPy's
+        harmonicFaceValue): phi_1 phi_2 / (phi_1 + a_f (phi_2 - phi_1)), the cell's on the boundary,
+        0 where the two cells' values differ in sign."""
+        phi = np.broadcast_to(np.asarray(phi, float), (self.n,))
+        p1, p2 = phi[self.first], phi[self.second]
+        mean = (p2 - p1) * self.ratio + p1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            value = np.where(np.abs(mean) > 1e-20, p1 * p2 / np.where(mean == 0.0, 1e-20, mean), 0.0)
+        return np.where(p1 * p2 >= 0.0, value, 0.0)
+
     def _sum_over_faces(self, per_face):
         """sum_f per_face (+ for the first cell, - for the second) per cell, over every face."""
         out = np.bincount(self.first, per_face, self.n)
@@ -115,11 +138,12 @@ class FiniteVolume:
 
     # --- the transport equation ---------------------------------------------------------------------
 
-    def equation(self, gamma, flux=None, sink=None, source=None, fixed=None):
+    def equation(self, gamma, flux=None, sink=None, source=None, fixed=None, scheme="power_law"):
         """The matrix L (CSR, n x n) and right side b of L phi = b for
         div(gamma grad phi) - div(F phi) - sink phi + source = 0 as FiPy assembles it (the module
         docstring): gamma (faces) [m2/s or kg/(m s)], F (2, n_faces) the convecting velocity or
-        mass flux, sink >= 0 and source per cell, fixed the boundary values."""
+        mass flux, sink >= 0 and source per cell, fixed the boundary values; scheme 'power_law' or
+        'exponential'."""
         gamma = np.broadcast_to(np.asarray(gamma, float), self.area.shape)
         D = gamma * self.area / self.distance                    # FiPy's diffusion coefficient per face
         diag = np.zeros(self.n)
@@ -135,7 +159,7 @@ class FiniteVolume:
             with np.errstate(divide="ignore", invalid="ignore"):
                 large = np.where(G > 0.0, LARGE, -LARGE)         # a face without diffusion: upwind
                 P = np.where(D == 0.0, large, G / np.where(D == 0.0, 1.0, D))
-            alpha = power_law_weight(P)
+            alpha = (power_law_weight if scheme == "power_law" else exponential_weight)(P)
             entries[0] = entries[0] - G[i] * alpha[i]
             entries[1] = entries[1] - G[i] * (1.0 - alpha[i])
             entries[2] = entries[2] + G[i] * alpha[i]
@@ -156,7 +180,9 @@ class FiniteVolume:
         (1 - relaxation) diag / relaxation phi_old added to b. b and phi (n,) or, for several
         right sides with one matrix (u and v), (k, n). Returns (phi, the diagonal solved with).
         A direct solve (SuperLU) of the system scaled by its largest diagonal, as FiPy's
-        LinearLUSolver, with one step of iterative refinement."""
+        LinearLUSolver, with one step of iterative refinement; the columns ordered by minimum
+        degree on A^T + A (the matrices are structurally symmetric: 0.6 of COLAMD's fill-in and
+        time at 5,000 and 20,000 cells, measured)."""
         diag = L.diagonal()
         b = np.asarray(b, float)
         if relaxation is not None:
@@ -166,7 +192,7 @@ class FiniteVolume:
             b = b + (1.0 - relaxation) * diag * np.asarray(phi, float)
         scale = 1.0 / np.abs(diag).max()
         A = (L * scale).tocsc()
-        lu = splu(A, permc_spec="COLAMD", diag_pivot_thresh=1.0, relax=1, panel_size=10)
+        lu = splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=1.0, relax=1, panel_size=10)
         rhs = (b * scale).T
         x = lu.solve(rhs)
         x = x - lu.solve(A @ x - rhs)

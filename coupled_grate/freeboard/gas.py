@@ -125,10 +125,10 @@ class ReactingGas:
         if hasattr(self, "Y"):                 # the constructor sets it once the state is there
             self._set_backflow()
         normals = array(self.mesh.faceNormals)
-        self.mass_flux.setValue(array(flow.velocity))
+        self.mass_flux[:] = array(flow.velocity)
         leaving = np.zeros(nf, bool)
         leaving[self.faces_out] = True
-        self.out_flux.setValue(np.where(leaving, flux / self.area, 0.0) * normals)
+        self.out_flux[:] = np.where(leaving, flux / self.area, 0.0) * normals
 
     def _set_backflow(self):
         """phi_back (K + 1,), the state re-entering through the outlet, and source_in, the inflows'
@@ -147,26 +147,25 @@ class ReactingGas:
         np.add.at(self.source_in, self.cell_back, (self.rate_back / self.volume[self.cell_back])[:, None] * self.phi_back)
 
     def _build(self):
-        """The variables of the transport operator; mass flux, density and Gamma updated in place."""
-        from fipy import CellVariable, FaceVariable
-        mesh = self.mesh
-        self.rho = CellVariable(mesh=mesh, value=1.0)
-        self.gamma = CellVariable(mesh=mesh, value=0.0)
-        self.mass_flux = FaceVariable(mesh=mesh, rank=1, value=0.0)          # [kg/(m2 s)]
-        self.out_flux = FaceVariable(mesh=mesh, rank=1, value=0.0)           # its outlet faces only
-        self._unknown = CellVariable(mesh=mesh, value=0.0)                   # FiPy builds the matrix on it
+        """The transport operator's geometry (finite_volume.py) and the face fluxes it takes."""
+        from .finite_volume import FiniteVolume
+        self.fv = FiniteVolume(self.mesh)
+        self.mass_flux = np.zeros((2, self.mesh.numberOfFaces))          # [kg/(m2 s)]
+        self.out_flux = np.zeros((2, self.mesh.numberOfFaces))           # its outlet faces only
 
-    def matrix(self, dt):
-        """FiPy's matrix of one backward-Euler transport step (scipy CSR). The equation is made anew
-        each time: a FiPy equation kept over steps keeps the Peclet numbers of the exponential
-        scheme from its first build while its diffusion term follows Gamma, and the matrix then
-        loses its M-matrix signs (positive off-diagonals, negative mass fractions: observed)."""
-        from fipy import DiffusionTerm, ExponentialConvectionTerm, ImplicitSourceTerm, TransientTerm
-        eq = (TransientTerm(coeff=self.rho) + ExponentialConvectionTerm(coeff=self.mass_flux)
-              + ImplicitSourceTerm(coeff=self.out_flux.divergence) == DiffusionTerm(coeff=self.gamma.harmonicFaceValue))
-        eq.cacheMatrix()
-        eq.justResidualVector(var=self._unknown, dt=dt)
-        return eq.matrix.matrix
+    def matrix(self, dt, rho, gamma):
+        """The matrix (scipy CSR) of one backward-Euler transport step of a cell field phi:
+        rho V / dt phi + sum_f G_f phi_f - sum_f Gamma_f A_f (phi_2 - phi_1) / d_f + (outflow) phi,
+        the face value by the exponential scheme (which keeps the M-matrix signs: no negative mass
+        fraction from transport) and Gamma_f the harmonic mean of the cells' Gamma [kg/(m s)] (FiPy's
+        TransientTerm(rho) + ExponentialConvectionTerm(m) + ImplicitSourceTerm(outflow) ==
+        DiffusionTerm(Gamma.harmonicFaceValue), assembled as FiPy assembles it:
+        test_finite_volume.py). The inflows are sources of the right side, not boundary values."""
+        from scipy.sparse import diags
+        fv = self.fv
+        L, _ = fv.equation(fv.harmonic_face_value(gamma), self.mass_flux, fv.divergence(self.out_flux),
+                           scheme="exponential")
+        return (diags(rho * self.volume / dt) - L).tocsr()
 
     def _enthalpy(self, T, Y):
         return enthalpy(self.mech, T, Y)
@@ -198,19 +197,16 @@ class ReactingGas:
         if isinstance(self.backflow, str):
             self._set_backflow()
         rho = self.density()
-        self.rho.setValue(rho)
         gamma = self.diffusion(self.T, self.Y, rho)
         gamma_Y, gamma_h = gamma if isinstance(gamma, tuple) else (gamma, None)
-        self.gamma.setValue(gamma_Y)
-        A = self.matrix(dt).tocsc()
+        A = self.matrix(dt, rho, gamma_Y).tocsc()
         transient = rho * self.volume / dt
         b = transient[:, None] * np.column_stack([self.Y, self.h]) + self.volume[:, None] * self.source_in
         b[:, -1] += self.volume * (self.S_h + self.beta * self.h)
         if gamma_h is not None or np.any(self.beta > 0.0):
             self.Y = np.ascontiguousarray(splu(A).solve(b[:, :-1]))
             if gamma_h is not None:
-                self.gamma.setValue(gamma_h)
-                A = self.matrix(dt).tocsc()
+                A = self.matrix(dt, rho, gamma_h).tocsc()
             self.h = splu((A + diags(self.volume * self.beta)).tocsc()).solve(b[:, -1])
         else:
             new = splu(A).solve(b)

@@ -96,3 +96,25 @@ def test_fipys_default_solve_leaves_a_residual_of_1e_5_of_the_right_side_where_t
     var.constrain(1.0, where=mesh.facesLeft)
     (fipy.DiffusionTerm(1.0) - fipy.ImplicitSourceTerm(1.0) + 1.0).solve(var=var)
     assert relative(var.value, exact * (1.0 + 1e-7)) == 0.0
+
+
+def test_the_gas_transport_matrix_is_fipys():
+    """The freeboard gas's backward-Euler transport matrix (gas.py: transient, exponential-scheme
+    convection on the lab scene's own mass flux, the outlet's outflow, diffusion by the harmonic
+    mean of a cell field Gamma varying 100-fold) against FiPy's TransientTerm(rho) +
+    ExponentialConvectionTerm(m) + ImplicitSourceTerm(outflow) == DiffusionTerm(Gamma's harmonic
+    face value), which gas.py built until 2026-12-22: the same matrix to round-off."""
+    pytest.importorskip("cantera")
+    from .scenes import lab_scene, model_of
+    gas = model_of(lab_scene(6, 12)).gas
+    mesh, n = gas.mesh, gas.mesh.numberOfCells
+    rng = np.random.default_rng(3)
+    rho, gamma, dt = gas.density(), 10.0 ** rng.uniform(-6, -4, n), 0.1
+    eq = (fipy.TransientTerm(coeff=fipy.CellVariable(mesh=mesh, value=rho))
+          + fipy.ExponentialConvectionTerm(coeff=fipy.FaceVariable(mesh=mesh, rank=1, value=gas.mass_flux))
+          + fipy.ImplicitSourceTerm(coeff=fipy.FaceVariable(mesh=mesh, rank=1, value=gas.out_flux).divergence)
+          == fipy.DiffusionTerm(coeff=fipy.CellVariable(mesh=mesh, value=gamma).harmonicFaceValue))
+    eq.cacheMatrix()
+    eq.justResidualVector(var=fipy.CellVariable(mesh=mesh, value=0.0), dt=dt)
+    assert np.abs(gas.out_flux).max() > 0.0 and np.abs(gas.mass_flux).max() > 0.0
+    assert relative(gas.matrix(dt, rho, gamma).toarray(), eq.matrix.matrix.toarray()) < ROUND_OFF

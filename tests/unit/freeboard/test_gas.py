@@ -125,11 +125,12 @@ def test_a_radiating_channel_loses_to_its_walls_what_its_enthalpy_flux_loses():
 
 
 def test_one_factorisation_solves_each_species_as_fipy_solves_it_alone():
-    """The transport step (FiPy's matrix, factorised once, every species and h solved together,
+    """The transport step (FiPy's discretisation, factorised once, every species and h solved together,
     inflows as sources) equals FiPy solving one variable's equation with the same terms and the
     inflow as an explicit source (1e-10); the matrix keeps the M-matrix signs after Gamma changes
     (the equation is rebuilt per step: a kept one went positive off the diagonal)."""
-    from fipy import (CellVariable, DiffusionTerm, ExponentialConvectionTerm, ImplicitSourceTerm, TransientTerm)
+    from fipy import (CellVariable, DiffusionTerm, ExponentialConvectionTerm, FaceVariable, ImplicitSourceTerm,
+                      TransientTerm)
     gas = solution("dissertation_global")
     mech = CompiledMechanism(gas)
     gas.TPX = 900.0, P, "CO:0.05, O2:0.1, CO2:0.1, N2:0.75"
@@ -143,13 +144,18 @@ def test_one_factorisation_solves_each_species_as_fipy_solves_it_alone():
     model.T = 900.0 + 600.0 * rng.random(mesh.numberOfCells)          # a Gamma field that varies
     model.h = model._enthalpy(model.T, model.Y)
     Y_old, dt = model.Y.copy(), 0.01
+    rho = model.density()
+    gamma = model.diffusion(model.T, model.Y, rho)
     model._transport(dt)
-    A = model.matrix(dt).tocoo()
+    A = model.matrix(dt, rho, gamma).tocoo()
     assert A.data[A.row != A.col].max() <= 1e-15
     k = mech.species.index("CO")
     var = CellVariable(mesh=mesh, value=Y_old[:, k])
     source = CellVariable(mesh=mesh, value=model.source_in[:, k])
-    eq = (TransientTerm(coeff=model.rho) + ExponentialConvectionTerm(coeff=model.mass_flux)
-          + ImplicitSourceTerm(coeff=model.out_flux.divergence) == DiffusionTerm(coeff=model.gamma.harmonicFaceValue) + source)
+    out = FaceVariable(mesh=mesh, rank=1, value=model.out_flux)
+    eq = (TransientTerm(coeff=CellVariable(mesh=mesh, value=rho))
+          + ExponentialConvectionTerm(coeff=FaceVariable(mesh=mesh, rank=1, value=model.mass_flux))
+          + ImplicitSourceTerm(coeff=out.divergence)
+          == DiffusionTerm(coeff=CellVariable(mesh=mesh, value=gamma).harmonicFaceValue) + source)
     eq.solve(var=var, dt=dt)
     assert np.abs(np.asarray(var.value) - model.Y[:, k]).max() < 1e-10 * Y_old[:, k].max()
