@@ -1,5 +1,6 @@
 """Radiation in the freeboard: the P1 approximation for a gray, absorbing-emitting, non-scattering
-gas on a FiPy mesh (Modest, Radiative Heat Transfer, 3rd ed., section 16.5).
+gas on a FiPy mesh (Modest, Radiative Heat Transfer, 3rd ed., section 16.5), its diffusion
+equation assembled and solved by finite_volume.py.
 
     -div( grad G / (3 kappa) ) + kappa G = 4 kappa sigma T^4          (incident radiation G [W/m2])
     q = -grad G / (3 kappa),   div q = kappa (4 sigma T^4 - G)         (flux [W/m2], source [W/m3])
@@ -14,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .arrays import array, face_cells, face_distance
+from .finite_volume import FiniteVolume
 
 SIGMA = 5.670374419e-8                    # W/(m2 K4)
 
@@ -37,24 +39,22 @@ class P1:
         self.distance = face_distance(mesh)                            # cell centre to face, along n
         self.area = array(mesh._faceAreas)
         self.volume = array(mesh.cellVolumes)
+        self.fv = FiniteVolume(mesh)
 
     def solve(self, kappa, T):
         """(G (cells) [W/m2], {wall: n . q on its faces [W/m2], out of the gas}, div q (cells) [W/m3])
         for kappa (cells) [1/m] and T (cells) [K]. ValueError for kappa <= 0. Also sets
         `self_absorbed` (cells): the share of a cell's own emission its G takes back with its
         neighbours held, kappa V / (the matrix's diagonal) (0 thin, -> 1 thick)."""
-        from fipy import CellVariable, DiffusionTerm, FaceVariable, ImplicitSourceTerm
         kappa = np.broadcast_to(np.asarray(kappa, float), self.volume.shape)
         T = np.broadcast_to(np.asarray(T, float), self.volume.shape)
         if np.any(kappa <= 0.0) or not np.all(np.isfinite(kappa)):
             raise ValueError("P1 radiation: the absorption coefficient must be finite and > 0 in every cell")
-        mesh = self.mesh
-        G = CellVariable(mesh=mesh, value=4.0 * SIGMA * T ** 4)
-        k = CellVariable(mesh=mesh, value=kappa)
+        fv = self.fv
         # 1 / (3 kappa) of two half cells in series: the harmonic mean of 1 / (3 kappa), i.e. 1 / (3
-        # times the arithmetic mean of kappa) (second order where kappa jumps)
-        gamma = FaceVariable(mesh=mesh, value=1.0 / (3.0 * k.arithmeticFaceValue.value))
-        gamma.setValue(0.0, where=mesh.exteriorFaces)             # the walls enter as sources below
+        # times the arithmetic mean of kappa) (second order where kappa jumps); 0 on the boundary,
+        # where the walls enter as sources below
+        gamma = np.where(fv.exterior, 0.0, 1.0 / (3.0 * fv.face_value(kappa)))
         sink, source = np.zeros_like(self.volume), np.zeros_like(self.volume)
         conductance = {}
         for name, (faces, T_w, eps) in self.walls.items():
@@ -64,13 +64,9 @@ class P1:
             np.add.at(sink, cells, c * self.area[faces] / self.volume[cells])
             np.add.at(source, cells, c * self.area[faces] / self.volume[cells] * 4.0 * SIGMA * T_w ** 4)
             conductance[name] = c
-        emission = CellVariable(mesh=mesh, value=4.0 * kappa * SIGMA * T ** 4 + source)
-        eq = (DiffusionTerm(coeff=gamma) - ImplicitSourceTerm(coeff=CellVariable(mesh=mesh, value=kappa + sink))
-              + emission == 0)
-        eq.cacheMatrix()
-        eq.solve(var=G)
-        g = np.asarray(G.value)
-        self.self_absorbed = kappa * self.volume / np.abs(eq.matrix.matrix.diagonal())
+        L, b = fv.equation(gamma, sink=kappa + sink, source=4.0 * kappa * SIGMA * T ** 4 + source)
+        g, diag = fv.solve(L, b, 4.0 * SIGMA * T ** 4)
+        self.self_absorbed = kappa * self.volume / np.abs(diag)
         flux = {name: conductance[name] * (g[self.cell_of_face[faces]] - 4.0 * SIGMA * T_w ** 4)
                 for name, (faces, T_w, eps) in self.walls.items()}
         return g, flux, kappa * (4.0 * SIGMA * T ** 4 - g)
