@@ -230,7 +230,7 @@ class FreeboardModel:
             from .turbulence import KEpsilon, KOmegaSST
             walls = array(g.mesh.exteriorFaces).astype(bool) & ~blowing & ~array(outlet).astype(bool)
             model = KEpsilon if self.turbulence_model == "k_epsilon" else KOmegaSST
-            turbulence = model(g.mesh, nu, blowing, k_in, second_in, walls)
+            turbulence = model(g.mesh, nu, blowing, k_in, second_in, walls, self.gas_settings.turbulence_relaxation)
         self.navier_stokes = NavierStokesFlow(g.mesh, nu, given, blowing, outlet, turbulence=turbulence,
                                               density=density, viscosity=density * nu, boundary_density=rho_own,
                                               gravity=(0.0, -GRAVITY) if self.gas_settings.buoyancy else None)

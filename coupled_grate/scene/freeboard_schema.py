@@ -196,6 +196,11 @@ class GasModelSection:
     inflow_length_scale: float = param(0.01, unit="m", lo=1e-5, hi=10.0, lo_open=True,
                                        doc="k_epsilon, k_omega_sst: the inflows' turbulent length scale, eps = C_mu^0.75 k^1.5 / l, "
                                            "omega = eps / (C_mu k) (about 0.07 of an opening's width)")
+    turbulence_relaxation: float = param(0.3, unit="-", lo=0.01, hi=1.0,
+                                         doc="k_epsilon, k_omega_sst: under-relaxation of k and the second variable "
+                                             "in each SIMPLE iteration (0.6 cycled without converging on the lab "
+                                             "freeboard at 50 x 100 and at a plane jet's edge; 0.3 converges: "
+                                             "validation.md)")
     flow_max_iterations: int = param(5000, lo=1, hi=10_000_000,
                                      doc="navier_stokes: SIMPLE iterations after which it stops with an error (it also "
                                          "stops, naming the change reached, when the change has not halved in 1,000)")

@@ -269,6 +269,27 @@ def test_the_turbulent_flow_on_the_coarse_lab_mesh_recirculates_and_burns_out_mo
     assert m.exit_state()["Y"]["CO"] < 0.3 * potential.exit_state()["Y"]["CO"]
 
 
+@pytest.mark.slow                   # the 50 x 100 lab freeboard with k-epsilon, about 4 min
+def test_the_turbulent_lab_freeboard_at_50_x_100_reaches_a_coupled_steady_state():
+    """The issue's 50 x 100 lab freeboard (k-epsilon on the gas's own density, S4 radiation, the
+    flow and the gas iterated together) reaches its coupled steady state: the flow's change below
+    flow_tolerance 1e-4 and the march's residual below its tolerance, with the balances closed.
+    With the turbulence under-relaxed by 0.6, the default until 2026-12-22, it never did: the
+    flow's change cycled between 1.5e-3 and 9e-3 over 1,250 steps, and SIMPLE alone on that
+    state's frozen density cycled between 2.2e-4 and 5.9e-3. At 0.3, the default now, the same
+    frozen SIMPLE fell to 7.9e-7 in 400 iterations, and this run took 730 steps and 656 SIMPLE
+    iterations (253 s): exit T 1226.2 K, CO 4.39e-3, CmHn 8.84e-3. Held: steady within the
+    scene's limits (march.max_steps 3,000), and an exit T between the 40 x 80 mesh's 1250.7 K and
+    the potential flow's 1158.0 K at 50 x 100."""
+    import dataclasses
+    s = lab_scene(50, 100, dt=0.1)
+    gas = dataclasses.replace(s.gas, flow="navier_stokes", turbulence="k_epsilon", turbulent_viscosity=0.0,
+                              flow_tolerance=1e-4)
+    m = _steady(dataclasses.replace(s, gas=gas))
+    assert m.flow_change < 1e-4 and m.residual < m.march.tolerance
+    assert 1158.0 < m.exit_state()["T"] < 1250.7
+
+
 @pytest.mark.slow                   # two and a half steady runs with SIMPLE re-solves, about 90 s
 def test_the_simple_flow_takes_the_gas_density_and_restarts_bit_for_bit():
     """flow = 'navier_stokes' with a variable density (6 x 12, laminar nu + the scene's constant
