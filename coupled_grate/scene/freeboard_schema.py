@@ -220,8 +220,8 @@ class GasModelSection:
                                             "(flow_iterations_per_update > 0)")
     buoyancy: bool = param(False, doc="navier_stokes: the buoyancy (rho - rho_mean) g of the gas's density, g = 9.81 m/s2 "
                                       "down the furnace's height (balanced face by face: a stratified gas at rest stays "
-                                      "at rest); off by default: with it the lab freeboard's flow and gas did not settle "
-                                      "into a steady state together (validation.md)")
+                                      "at rest); off by default: with it the lab freeboard's flow and gas cycle at the "
+                                      "default flow_relaxation 0.5 and settle together at 0.1 (validation.md)")
     flow_file: str = param("", path=True,
                            doc="HDF5 file of the samples (flow = 'imported'; relative to the scene's folder): on a grid "
                                "x (nx,), y (ny,) [m] with fields (ny, nx), or scattered points (N, 2) [m] with fields "

@@ -279,15 +279,37 @@ def test_the_turbulent_lab_freeboard_at_50_x_100_reaches_a_coupled_steady_state(
     state's frozen density cycled between 2.2e-4 and 5.9e-3. At 0.3, the default now, the same
     frozen SIMPLE fell to 7.9e-7 in 400 iterations, and this run took 730 steps and 656 SIMPLE
     iterations (253 s): exit T 1226.2 K, CO 4.39e-3, CmHn 8.84e-3. Held: steady within the
-    scene's limits (march.max_steps 3,000), and an exit T between the 40 x 80 mesh's 1250.7 K and
-    the potential flow's 1158.0 K at 50 x 100."""
+    scene's limits (march.max_steps 3,000), the balances within _steady's bounds, and an exit T
+    between the 40 x 80 mesh's 1250.7 K and the potential flow's 1158.0 K at 50 x 100. The
+    lowest mass fraction is -1.8e-11 here (observed; -5.6e-14 on the smaller meshes of _steady):
+    the round-off of LU solves on 5,000 cells for mass fractions of order 1; held: -1e-10."""
     import dataclasses
     s = lab_scene(50, 100, dt=0.1)
     gas = dataclasses.replace(s.gas, flow="navier_stokes", turbulence="k_epsilon", turbulent_viscosity=0.0,
                               flow_tolerance=1e-4)
-    m = _steady(dataclasses.replace(s, gas=gas))
+    m = model_of(dataclasses.replace(s, gas=gas))
+    m.solve_steady()
+    b = m.balance()
+    assert abs(b["mass_residual"]) < 1e-11 and b["element_residual"] < 5e-4 and abs(b["energy_residual"]) < 1e-3
+    assert np.all(np.isfinite(m.gas.T)) and m.gas.Y.min() > -1e-10
     assert m.flow_change < 1e-4 and m.residual < m.march.tolerance
     assert 1158.0 < m.exit_state()["T"] < 1250.7
+
+
+@pytest.mark.slow                   # a steady run with buoyancy, about 90 s
+def test_the_buoyant_lab_freeboard_settles_with_the_density_relaxed_by_a_tenth():
+    """k-epsilon with buoyancy on the 10 x 20 lab freeboard, flow and gas together: at the default
+    flow_relaxation 0.5 the flow's change cycles between 0.50 and 0.54 with a period of 100 steps
+    for ever (observed to step 2,750), though SIMPLE alone on a frozen density converges to 1e-11
+    (the cycle is the density's feedback through the gas, not the flow). With the density moved a
+    tenth of the way at each update it settles (observed: 1,380 steps, 1,273 SIMPLE iterations,
+    91 s; exit T 1531.5 K against 1416.6 K without buoyancy). Held: steady, the balances closed."""
+    import dataclasses
+    s = lab_scene(10, 20, dt=0.1)
+    gas = dataclasses.replace(s.gas, flow="navier_stokes", turbulence="k_epsilon", turbulent_viscosity=0.0,
+                              flow_tolerance=1e-4, buoyancy=True, flow_relaxation=0.1)
+    m = _steady(dataclasses.replace(s, gas=gas))
+    assert m.flow_change < 1e-4 and m.residual < m.march.tolerance
 
 
 @pytest.mark.slow                   # two and a half steady runs with SIMPLE re-solves, about 90 s
