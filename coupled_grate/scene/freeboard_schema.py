@@ -209,12 +209,13 @@ class GasModelSection:
                                        "to the gas's own at each re-projection or re-solve (1: plain substitution, which can "
                                        "swing between two states)")
     flow_iterations_per_update: int = param(
-        10, lo=0, hi=10_000_000,
+        30, lo=0, hi=10_000_000,
         doc="navier_stokes, steady runs: the flow, its density and the gas converge together, each cycle "
             "march_steps_per_update steps of the march, then the density moved by flow_relaxation and this many "
             "SIMPLE iterations (fewer when the change falls below flow_tolerance), until the march's residual, "
             "SIMPLE's change and the fluxes' change are all below their tolerances; 0: the nested scheme, the march "
-            "to its steady state and SIMPLE to flow_tolerance at every update (several times dearer: validation.md)")
+            "to its steady state and SIMPLE to flow_tolerance at every update (several times dearer: validation.md); "
+            "30 halves the march steps at 50 x 100 against 10 (validation.md)")
     march_steps_per_update: int = param(10, lo=1, hi=10_000_000,
                                         doc="navier_stokes, steady runs: march steps between two updates of the flow "
                                             "(flow_iterations_per_update > 0)")

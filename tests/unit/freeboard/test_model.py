@@ -269,7 +269,7 @@ def test_the_turbulent_flow_on_the_coarse_lab_mesh_recirculates_and_burns_out_mo
     assert m.exit_state()["Y"]["CO"] < 0.3 * potential.exit_state()["Y"]["CO"]
 
 
-@pytest.mark.slow                   # the 50 x 100 lab freeboard with k-epsilon, about 4 min
+@pytest.mark.slow                   # the 50 x 100 lab freeboard with k-epsilon, about 3 min
 def test_the_turbulent_lab_freeboard_at_50_x_100_reaches_a_coupled_steady_state():
     """The issue's 50 x 100 lab freeboard (k-epsilon on the gas's own density, S4 radiation, the
     flow and the gas iterated together) reaches its coupled steady state: the flow's change below
@@ -278,7 +278,8 @@ def test_the_turbulent_lab_freeboard_at_50_x_100_reaches_a_coupled_steady_state(
     flow's change cycled between 1.5e-3 and 9e-3 over 1,250 steps, and SIMPLE alone on that
     state's frozen density cycled between 2.2e-4 and 5.9e-3. At 0.3, the default now, the same
     frozen SIMPLE fell to 7.9e-7 in 400 iterations, and this run took 730 steps and 656 SIMPLE
-    iterations (253 s): exit T 1226.2 K, CO 4.39e-3, CmHn 8.84e-3. Held: steady within the
+    iterations at 10 SIMPLE iterations per update (253 s), 340 and 721 at the default 30 (185 s
+    beside another run): exit T 1226.2-1226.4 K, CO 4.39e-3, CmHn 8.84e-3. Held: steady within the
     scene's limits (march.max_steps 3,000), the balances within _steady's bounds, and an exit T
     between the 40 x 80 mesh's 1250.7 K and the potential flow's 1158.0 K at 50 x 100. The
     lowest mass fraction is -1.8e-11 here (observed; -5.6e-14 on the smaller meshes of _steady):
