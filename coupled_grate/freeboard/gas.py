@@ -15,9 +15,9 @@ Boundaries, so that every flux through them is known exactly: an inflow face f o
 m_f A_f phi_in,f into P (the inflow's own Y and h, no diffusion across it: Danckwerts' condition),
 an outlet face takes m_f A_f phi_P out (upwind, implicit), an outlet face the flow enters through
 (backflow) brings m_f A_f phi_back in (the state the caller names: the gas leaving, or a given one),
-every other face carries nothing. FiPy
-builds the matrix (transient, exponential-scheme convection on the interior faces, the outlet sink,
-diffusion); the matrix is the same for every species (and for h unless the heat source has an
+every other face carries nothing. The matrix (transient, exponential-scheme convection on the
+interior faces, the outlet sink, diffusion) is FiPy's discretisation assembled by finite_volume.py;
+it is the same for every species (and for h unless the heat source has an
 implicit part, which h's matrix adds, or h diffuses apart, Pr_t != Sc_t), so it is factorised once
 per step and solved for all of them
 together.
