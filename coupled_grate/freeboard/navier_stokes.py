@@ -164,7 +164,8 @@ class NavierStokesFlow:
         _, b_v = fv.equation(gamma, self.flux, sink, -force[1], self.fixed(1))
         (self.u, self.v), diag = fv.solve(L, np.vstack([b_u, b_v]), before, self.alpha_u)
         self.ap = -diag
-        weight = fv.face_value(fv.volume) / fv.face_value(self.ap)       # V / a_P on the faces
+        ap_f = fv.face_value(self.ap)
+        weight = fv.face_value(fv.volume) / ap_f                         # V / a_P on the faces
         face_grad = fv.face_gradient(self.p, gradient=grad)
         face = np.empty((2, self.mesh.numberOfFaces))
         for d, var in enumerate((self.u, self.v)):
@@ -186,7 +187,7 @@ class NavierStokesFlow:
         if self.rho is not None:
             self.out_mass[:] = rho_f * outflow * normals
         fixed_corr = (self.fixed_corr, 0.0)
-        L, b = fv.equation(rho_f / fv.face_value(self.ap) * area * fv.distance, source=-fv.divergence(self.flux),
+        L, b = fv.equation(rho_f / ap_f * area * fv.distance, source=-fv.divergence(self.flux),
                            fixed=fixed_corr)
         self.p_corr = fv.solve(L, b, self.p_corr)[0]
         corr = fv.face_gradient(self.p_corr, fixed_corr)
